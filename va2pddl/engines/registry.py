@@ -1,0 +1,70 @@
+"""The planners va2pddl knows: a name, what each really supports, and how to call it.
+
+What an entry supports is our own measured claim, checked by tests/test_engines.py on
+templates that need each feature, because an engine's own claim is not to be trusted:
+UP's fast-downward-opt claims conditional effects, but its lmcut heuristic rejects them
+(Fast Downward exit code 34) and UP only warns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: what a task may need, as named by model.features()
+FEATURES = (
+    "action_costs",
+    "negative_preconditions",
+    "disjunctive_preconditions",
+    "conditional_effects",
+    "forall_effects",
+)
+
+_ALL = frozenset(FEATURES)
+
+
+@dataclass(frozen=True)
+class Planner:
+    """A planner configuration: a UP OneshotPlanner name with parameters."""
+
+    name: str
+    engine: str
+    params: tuple[tuple[str, str], ...] = ()
+    optimal: bool = False  # returns cost-optimal plans, so a virtual action is a last resort
+    supports: frozenset[str] = _ALL
+    note: str = ""
+    verified: bool = True  # False: capabilities are the engine's own claim
+
+    def lacks(self, needed: frozenset[str]) -> list[str]:
+        """The needed features this planner cannot handle (costs it merely ignores are not)."""
+        return sorted(needed - self.supports - {"action_costs"})
+
+
+PLANNERS: dict[str, Planner] = {
+    p.name: p
+    for p in (
+        Planner(
+            "fast-downward-opt", "fast-downward-opt", optimal=True,
+            supports=_ALL - {"conditional_effects"},
+            note="A* with LM-cut; rejects conditional effects whose condition is a real "
+            "condition (only `(-p <- p)` passes)",
+        ),
+        Planner(
+            "fd-hmax", "fast-downward", (("fast_downward_search_config", "astar(hmax())"),),
+            optimal=True,
+            note="Fast Downward A* with h^max: optimal, and plans conditional effects",
+        ),
+        Planner("enhsp-opt", "enhsp-opt", optimal=True, note="ENHSP A* with h^rmax (Java)"),
+        Planner(
+            "fast-downward", "fast-downward", supports=_ALL - {"action_costs"},
+            note="lama-first; satisficing, ignores action costs",
+        ),
+        Planner(
+            "enhsp", "enhsp", supports=_ALL - {"action_costs"},
+            note="ENHSP greedy best-first with h^add; satisficing, ignores action costs",
+        ),
+    )
+}
+
+#: `auto` takes the first of these that supports everything the task needs
+AUTO_ORDER = ("fast-downward-opt", "fd-hmax", "enhsp-opt")
+DEFAULT_PLANNER = "auto"

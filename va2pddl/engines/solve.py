@@ -1,0 +1,133 @@
+"""solve(problem, planner) -> Outcome: one planner call, with a status that can be trusted."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from unified_planning.engines import PlanGenerationResultStatus as S
+from unified_planning.model import Problem
+
+from ..errors import PlannerChoiceError
+from ..pddl import environment
+from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
+
+_UP_KIND = {
+    "action_costs": "has_actions_cost",
+    "negative_preconditions": "has_negative_conditions",
+    "disjunctive_preconditions": "has_disjunctive_conditions",
+    "conditional_effects": "has_conditional_effects",
+    "forall_effects": "has_forall_effects",
+}
+
+
+@dataclass(frozen=True)
+class Step:
+    """One plan step with the DSL's names, in their own case."""
+
+    action: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return f"{self.action}({', '.join(self.args)})"
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one planner call gave: status is solved, unsolvable, unknown, timeout or error."""
+
+    status: str
+    planner: str
+    plan: tuple[Step, ...] | None = None
+    optimal: bool = False
+    seconds: float = 0.0
+    reason: str = ""
+
+
+def oneshot_names() -> list[str]:
+    """The installed UP engines that can be used as OneshotPlanners."""
+    env = environment()
+    names = []
+    for name in env.factory.engines:
+        cls = env.factory.engine(name)
+        if getattr(cls, "is_oneshot_planner", lambda: False)() and "[" not in name:
+            names.append(name)
+    return names
+
+
+def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
+    """Resolve a planner name (a registry entry, `auto`, or any UP OneshotPlanner).
+
+    Raises PlannerChoiceError for an unknown name, or for a planner that lacks a feature
+    the task needs, naming what it lacks.
+    """
+    if name == DEFAULT_PLANNER:
+        for candidate in AUTO_ORDER:
+            p = PLANNERS[candidate]
+            if not p.lacks(needed) and p.engine in oneshot_names():
+                return p
+        raise PlannerChoiceError(f"no installed planner supports {', '.join(sorted(needed))}")
+    p = PLANNERS.get(name) or _from_up(name)
+    missing = p.lacks(needed)
+    if missing:
+        raise PlannerChoiceError(
+            f"planner {name} cannot handle this task: it lacks {', '.join(missing)}; "
+            f"try --planner {DEFAULT_PLANNER}"
+        )
+    return p
+
+
+def _from_up(name: str) -> Planner:
+    installed = oneshot_names()
+    if name not in installed:
+        known = sorted(set(PLANNERS) | set(installed) | {DEFAULT_PLANNER})
+        raise PlannerChoiceError(f"unknown planner {name!r}; expected one of: {', '.join(known)}")
+    kind = environment().factory.engine(name).supported_kind()
+    supports = frozenset(f for f in FEATURES if getattr(kind, _UP_KIND[f])())
+    return Planner(name, name, supports=supports, note="capabilities as the engine claims them",
+                   verified=False)
+
+
+def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome:
+    """Call planner `p` once on `problem`, within `timeout` seconds (None: no limit)."""
+    env = environment()
+    start = time.perf_counter()
+    with env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine:
+        engine.skip_checks = True  # our registry, not the engine's claim, decides support
+        result = engine.solve(problem, timeout=timeout)
+    seconds = time.perf_counter() - start
+    log = "\n".join(m.message for m in result.log_messages or ())
+    status, reason = _status(result.status, result.plan is not None, log)
+    plan = None
+    if status == "solved":
+        plan = tuple(
+            Step(ai.action.name, tuple(str(x) for x in ai.actual_parameters))
+            for ai in result.plan.actions
+        )
+    return Outcome(status, p.name, plan, p.optimal and status == "solved", seconds, reason)
+
+
+def _status(up_status: S, has_plan: bool, log: str) -> tuple[str, str]:
+    """Map a UP status to ours, believing a proof of unsolvability only when the log agrees."""
+    if up_status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY) and has_plan:
+        return "solved", ""
+    if up_status == S.UNSOLVABLE_PROVEN:
+        # up_enhsp calls every exit 0 without a plan a proof, even when ENHSP failed on its
+        # input and logged `SEVERE ... RuntimeException` before "Unsolvable Problem".
+        failure = next((ln for ln in log.splitlines() if _is_failure(ln)), None)
+        if failure is not None:
+            return "error", f"the planner failed: {failure.strip()}"
+        return "unsolvable", ""
+    if up_status == S.UNSOLVABLE_INCOMPLETELY:
+        return "unknown", "the search ended without a plan, but it was not complete"
+    if up_status == S.TIMEOUT:
+        return "timeout", "the time limit was reached"
+    if up_status == S.MEMOUT:
+        return "error", "the planner ran out of memory"
+    if up_status == S.UNSUPPORTED_PROBLEM:
+        return "error", "the planner does not support this problem"
+    return "error", f"the planner stopped with {up_status.name}"
+
+
+def _is_failure(line: str) -> bool:
+    return "SEVERE" in line or "Exception" in line or line.lstrip().startswith("Error")

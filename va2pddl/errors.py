@@ -1,0 +1,68 @@
+"""One error family for user mistakes, each with a source position, and the exit codes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+
+class ExitCode(IntEnum):
+    """Exit codes of the `va2pddl` command (documented in the README)."""
+
+    OK = 0
+    BAD_INPUT = 2
+    BAD_PLANNER = 3
+    NO_PLAN = 4
+    LIMIT = 5
+    PLANNER_ERROR = 6
+
+
+@dataclass(frozen=True)
+class Source:
+    """A named text, kept so that an error can show its offending line."""
+
+    name: str
+    text: str = field(repr=False)
+
+    def line(self, number: int) -> str:
+        lines = self.text.splitlines()
+        return lines[number - 1] if 0 < number <= len(lines) else ""
+
+
+@dataclass(frozen=True)
+class Span:
+    """Where a syntax node starts: file, line and column (both 1-based)."""
+
+    source: Source = field(compare=False, repr=False)
+    line: int
+    column: int
+
+    def __str__(self) -> str:
+        return f"{self.source.name}:{self.line}:{self.column}"
+
+
+class Va2pddlError(Exception):
+    """A user mistake: printed as `file:line:col: message` with the line shown."""
+
+    exit_code = ExitCode.BAD_INPUT
+
+    def __init__(self, message: str, span: Span | None = None):
+        super().__init__(message)
+        self.message = message
+        self.span = span
+
+    def __str__(self) -> str:
+        if self.span is None:
+            return self.message
+        head = f"{self.span}: {self.message}"
+        text = self.span.source.line(self.span.line)
+        if not text:
+            return head
+        caret = " " * (self.span.column - 1) + "^"
+        return f"{head}\n    {text}\n    {caret}"
+
+
+class PlannerChoiceError(Va2pddlError):
+    """An unknown planner, or one that lacks what the task needs."""
+
+    exit_code = ExitCode.BAD_PLANNER

@@ -1,0 +1,133 @@
+"""The checked model: predicates, actions, domain, problem and task (frozen values)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from ..dsl.syntax import Add, And, Atom, Del, Effect, Formula, Not, Or, When, atoms_of
+from ..errors import Span
+
+NORMAL, SEMI, FULL = "normal", "semi", "full"
+
+
+@dataclass(frozen=True)
+class Predicate:
+    """A static or dynamic predicate; a dynamic one has head parameters and requirements R."""
+
+    name: str
+    arity: int
+    static: bool
+    params: tuple[str, ...] = ()
+    requirement: Formula | None = None
+    virtual: bool = True  # False: no virtual actions (paper Case 2 drops robAt's)
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Action:
+    """An operator schema. `kind` is normal, or semi/full for a virtual action (Alg. 1)."""
+
+    name: str
+    params: tuple[str, ...]
+    precondition: Formula
+    effects: tuple[Effect, ...]
+    cost: int = 1
+    kind: str = NORMAL
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+    def literal_effects(self) -> tuple[tuple[Atom, bool], ...]:
+        """Every (atom, polarity) the action may produce, conditional effects included."""
+        out: list[tuple[Atom, bool]] = []
+        for e in self.effects:
+            for simple in e.effects if isinstance(e, When) else (e,):
+                out.append((simple.atom, isinstance(simple, Add)))
+        return tuple(out)
+
+
+@dataclass(frozen=True)
+class Domain:
+    predicates: tuple[Predicate, ...]
+    actions: tuple[Action, ...]
+    constants: tuple[str, ...] = ()
+
+    @cached_property
+    def by_name(self) -> dict[str, Predicate]:
+        return {p.name: p for p in self.predicates}
+
+    def predicate(self, name: str) -> Predicate:
+        return self.by_name[name]
+
+    @property
+    def dynamic(self) -> tuple[Predicate, ...]:
+        return tuple(p for p in self.predicates if not p.static)
+
+    def with_actions(self, actions: tuple[Action, ...]) -> Domain:
+        return Domain(self.predicates, actions, self.constants)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Objects, the initial facts (closed world) and a conjunctive goal of literals."""
+
+    objects: tuple[str, ...]
+    init: tuple[Atom, ...]  # in file order, without repeats
+    goal: tuple[Atom | Not, ...]
+
+
+@dataclass(frozen=True)
+class Task:
+    domain: Domain
+    problem: Problem | None = None
+
+    @property
+    def objects(self) -> tuple[str, ...]:
+        seen = dict.fromkeys(self.domain.constants)
+        if self.problem is not None:
+            seen.update(dict.fromkeys(self.problem.objects))
+        return tuple(seen)
+
+
+def features(actions: tuple[Action, ...], goal: tuple[Atom | Not, ...] = ()) -> frozenset[str]:
+    """What a planner must support for these actions (names as in engines.registry)."""
+    found = {"action_costs"}
+    for a in actions:
+        if any(not pos for _, pos in atoms_of(a.precondition)):
+            found.add("negative_preconditions")
+        if _has_or(a.precondition):
+            found.add("disjunctive_preconditions")
+        for e in a.effects:
+            if isinstance(e, When):
+                if any(not pos for _, pos in atoms_of(e.condition)):
+                    found.add("negative_preconditions")
+                if _has_or(e.condition):
+                    found.add("disjunctive_preconditions")
+                if e.forall:
+                    found.add("forall_effects")
+                if not _self_cancelling(e):
+                    found.add("conditional_effects")
+    if any(isinstance(g, Not) for g in goal):
+        found.add("negative_preconditions")
+    return frozenset(found)
+
+
+def _has_or(f: Formula) -> bool:
+    if isinstance(f, Or):
+        return len(f.items) > 1
+    if isinstance(f, And):
+        return any(_has_or(i) for i in f.items)
+    return False
+
+
+def _self_cancelling(e: When) -> bool:
+    """`(-p <- p)` or `(p <- not p)`: the condition changes nothing, so it is no real condition.
+
+    Fast Downward's translator drops such conditions, so heuristics without support for
+    conditional effects (lmcut) still accept them; the paper's moveTo uses one.
+    """
+    if len(e.effects) != 1:
+        return False
+    (eff,) = e.effects
+    if isinstance(eff, Del):
+        return e.condition == eff.atom
+    return isinstance(e.condition, Not) and e.condition.atom == eff.atom

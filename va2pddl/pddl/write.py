@@ -1,0 +1,46 @@
+"""PDDL text of a UP problem (UP's PDDLWriter), written atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from unified_planning.io import PDDLWriter
+from unified_planning.model import Problem
+
+from ..errors import Va2pddlError
+
+
+def pddl_texts(problem: Problem, with_problem: bool = True) -> tuple[str, str | None]:
+    """The domain and problem text of `problem` (the problem text only when it has goals)."""
+    writer = PDDLWriter(problem)
+    domain = writer.get_domain()
+    return domain, (writer.get_problem() if with_problem else None)
+
+
+def write_pddl(problem: Problem, out_dir: str | Path, with_problem: bool = True) -> list[Path]:
+    """Write `domain.pddl` (and `problem.pddl`) into out_dir; nothing half-written is left."""
+    domain, prob = pddl_texts(problem, with_problem)
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise Va2pddlError(f"{out}: exists and is not a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        written = []
+        for name, text in (("domain.pddl", domain), ("problem.pddl", prob)):
+            if text is None:
+                continue
+            target = out / name
+            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=out)
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                    fh.write(text)
+                os.replace(tmp, target)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+            written.append(target)
+    except OSError as e:
+        raise Va2pddlError(f"{out}: cannot write: {e.strerror}") from None
+    return written
