@@ -105,18 +105,16 @@ def _syntax_error(e: UnexpectedInput, src: Source) -> Va2pddlError:
     line, column = max(e.line, 1), max(e.column, 1)
     if isinstance(e, UnexpectedCharacters):
         what = f"unexpected character {text_char(src, line, column)!r}"
-        expected = e.allowed
+        expected = set(e.allowed)
     elif isinstance(e, UnexpectedEOF):
-        what, expected = "unexpected end of file", e.expected
+        what, expected = "unexpected end of file", set(e.expected)
         lines = src.text.splitlines() or [""]
         line, column = len(lines), len(lines[-1]) + 1
     elif isinstance(e, UnexpectedToken):
         what = (
-            "unexpected end of file"
-            if e.token.type == "$END"
-            else f"unexpected {e.token.value!r}"
+            "unexpected end of file" if e.token.type == "$END" else f"unexpected {e.token.value!r}"
         )
-        expected = e.accepts or e.expected
+        expected = set(e.accepts or e.expected)
         if e.token.type == "$END":
             lines = src.text.splitlines() or [""]
             line, column = len(lines), len(lines[-1]) + 1

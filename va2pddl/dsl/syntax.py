@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
 
 from ..errors import Span
 
@@ -30,7 +29,7 @@ class Const:
         return self.name
 
 
-Term = Union[Var, Const]
+Term = Var | Const
 
 
 @dataclass(frozen=True)
@@ -79,7 +78,7 @@ class Or:
         return " | ".join(_paren(i) for i in self.items)
 
 
-Formula = Union[Atom, Not, And, Or]
+Formula = Atom | Not | And | Or
 
 
 def _paren(f: Formula) -> str:
@@ -119,7 +118,7 @@ class When:
         return f"({' & '.join(str(e) for e in self.effects)} <- {self.condition})"
 
 
-Effect = Union[Add, Del, When]
+Effect = Add | Del | When
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,14 @@ from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
 from .solve import Outcome, Step, oneshot_names, planner, solve
 
 __all__ = [
-    "AUTO_ORDER", "DEFAULT_PLANNER", "FEATURES", "PLANNERS", "Planner",
-    "Outcome", "Step", "oneshot_names", "planner", "solve",
+    "AUTO_ORDER",
+    "DEFAULT_PLANNER",
+    "FEATURES",
+    "PLANNERS",
+    "Planner",
+    "Outcome",
+    "Step",
+    "oneshot_names",
+    "planner",
+    "solve",
 ]

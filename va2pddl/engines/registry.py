@@ -43,23 +43,31 @@ PLANNERS: dict[str, Planner] = {
     p.name: p
     for p in (
         Planner(
-            "fast-downward-opt", "fast-downward-opt", optimal=True,
+            "fast-downward-opt",
+            "fast-downward-opt",
+            optimal=True,
             supports=_ALL - {"conditional_effects"},
             note="A* with LM-cut; rejects conditional effects whose condition is a real "
             "condition (only `(-p <- p)` passes)",
         ),
         Planner(
-            "fd-hmax", "fast-downward", (("fast_downward_search_config", "astar(hmax())"),),
+            "fd-hmax",
+            "fast-downward",
+            (("fast_downward_search_config", "astar(hmax())"),),
             optimal=True,
             note="Fast Downward A* with h^max: optimal, and plans conditional effects",
         ),
         Planner("enhsp-opt", "enhsp-opt", optimal=True, note="ENHSP A* with h^rmax (Java)"),
         Planner(
-            "fast-downward", "fast-downward", supports=_ALL - {"action_costs"},
+            "fast-downward",
+            "fast-downward",
+            supports=_ALL - {"action_costs"},
             note="lama-first; satisficing, ignores action costs",
         ),
         Planner(
-            "enhsp", "enhsp", supports=_ALL - {"action_costs"},
+            "enhsp",
+            "enhsp",
+            supports=_ALL - {"action_costs"},
             note="ENHSP greedy best-first with h^add; satisficing, ignores action costs",
         ),
     )

@@ -84,8 +84,9 @@ def _from_up(name: str) -> Planner:
         raise PlannerChoiceError(f"unknown planner {name!r}; expected one of: {', '.join(known)}")
     kind = environment().factory.engine(name).supported_kind()
     supports = frozenset(f for f in FEATURES if getattr(kind, _UP_KIND[f])())
-    return Planner(name, name, supports=supports, note="capabilities as the engine claims them",
-                   verified=False)
+    return Planner(
+        name, name, supports=supports, note="capabilities as the engine claims them", verified=False
+    )
 
 
 def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome:
@@ -99,12 +100,20 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     log = "\n".join(m.message for m in result.log_messages or ())
     status, reason = _status(result.status, result.plan is not None, log)
     plan = None
+    if status == "solved" and not _valid(problem, result.plan):
+        status, reason = "error", "the planner returned a plan that does not validate"
     if status == "solved":
         plan = tuple(
             Step(ai.action.name, tuple(str(x) for x in ai.actual_parameters))
             for ai in result.plan.actions
         )
     return Outcome(status, p.name, plan, p.optimal and status == "solved", seconds, reason)
+
+
+def _valid(problem: Problem, plan) -> bool:
+    """Replay the plan with UP's sequential plan validator."""
+    with environment().factory.PlanValidator(name="sequential_plan_validator") as v:
+        return bool(v.validate(problem, plan).status.name == "VALID")
 
 
 def _status(up_status: S, has_plan: bool, log: str) -> tuple[str, str]:

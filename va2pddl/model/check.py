@@ -7,7 +7,6 @@ from collections.abc import Iterable
 from ..dsl.syntax import (
     ActionDecl,
     Add,
-    And,
     Atom,
     Const,
     DefaultNegatedEffect,
@@ -58,7 +57,9 @@ def _predicates(spec: Spec) -> tuple[Predicate, ...]:
         declared[p.name] = p
 
     for s in spec.statics:
-        declare(Predicate(s.head.pred, len(s.head.args), True, span=s.head.span))
+        names = [a.name for a in s.head.args if isinstance(a, Var)]
+        placeholders = tuple(names) if len(set(names)) == len(s.head.args) else ()
+        declare(Predicate(s.head.pred, len(s.head.args), True, placeholders, span=s.head.span))
     statics = dict(declared)
     for d in spec.dynamics:
         head = d.head
@@ -73,8 +74,11 @@ def _predicates(spec: Spec) -> tuple[Predicate, ...]:
             params.append(a.name)
         _unique_lowercase(((a.name, a.span) for a in head.variables()), "variable")
         _check_requirement(head, d.requirement, statics)
-        declare(Predicate(head.pred, len(params), False, tuple(params), d.requirement,
-                          d.virtual, head.span))
+        declare(
+            Predicate(
+                head.pred, len(params), False, tuple(params), d.requirement, d.virtual, head.span
+            )
+        )
     preds = tuple(declared.values())
     _unique_lowercase(((p.name, p.span) for p in preds), "predicate")
     return preds
@@ -300,4 +304,3 @@ def _unique_lowercase(
                 span,
             )
         seen[key] = (name, span)
-

@@ -11,10 +11,11 @@ from unified_planning.model import Fluent, InstantaneousAction, Object, Problem,
 from unified_planning.model.metrics import MinimizeActionCosts
 
 from ..dsl.syntax import Add, And, Atom, Const, Formula, Not, Or, Var, When
-from ..model import Action, Task
+from ..model import Action, Predicate, Task
 
-#: the one type of the DSL, which has none: every object is an `object`
-OBJECT_TYPE = "object"
+#: the one type of the DSL, which has none. Not `object`: the `pddl` package rejects an
+#: undeclared `object` type, and UP declares no (:types) for it.
+OBJECT_TYPE = "entity"
 
 
 class SparseProblem(Problem):
@@ -27,7 +28,7 @@ class SparseProblem(Problem):
     """
 
     @property
-    def initial_values(self):  # type: ignore[override]
+    def initial_values(self):
         return dict(self.explicit_initial_values)
 
 
@@ -44,6 +45,12 @@ def environment() -> up.environment.Environment:
     return env
 
 
+def _parameters(p: Predicate, obj, env) -> list[up.model.Parameter]:
+    """The predicate's own placeholder names where it has them, x0, x1, ... otherwise."""
+    names = p.params if len(p.params) == p.arity else tuple(f"x{i}" for i in range(p.arity))
+    return [up.model.Parameter(n, obj, env) for n in names]
+
+
 def to_up(task: Task, actions: Sequence[Action] | None = None, name: str = "task") -> Problem:
     """Build the UP problem of `task` with `actions` (default: the domain's own actions)."""
     env = environment()
@@ -51,8 +58,7 @@ def to_up(task: Task, actions: Sequence[Action] | None = None, name: str = "task
     obj = tm.UserType(OBJECT_TYPE)
     problem = SparseProblem(name, env)
     fluents = {
-        p.name: Fluent(p.name, tm.BoolType(), [up.model.Parameter(f"x{i}", obj, env)
-                                              for i in range(p.arity)], env)
+        p.name: Fluent(p.name, tm.BoolType(), _parameters(p, obj, env), env)
         for p in task.domain.predicates
     }
     for f in fluents.values():
@@ -90,8 +96,12 @@ def to_up(task: Task, actions: Sequence[Action] | None = None, name: str = "task
                 inner.update({v.name: Variable(v.name, obj, env) for v in e.forall})
                 cond = formula(e.condition, inner)
                 for s in e.effects:
-                    ua.add_effect(atom(s.atom, inner), isinstance(s, Add), cond,
-                                  forall=[inner[v.name] for v in e.forall])
+                    ua.add_effect(
+                        atom(s.atom, inner),
+                        isinstance(s, Add),
+                        cond,
+                        forall=[inner[v.name] for v in e.forall],
+                    )
             else:
                 ua.add_effect(atom(e.atom, scope), isinstance(e, Add))
         problem.add_action(ua)

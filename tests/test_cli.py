@@ -1,0 +1,61 @@
+"""The CLI through CliRunner: compile, plan and engines, with their formats and exit codes."""
+
+from __future__ import annotations
+
+import json
+
+from va2pddl.cli import app
+
+from .conftest import template
+
+
+def test_compile_writes_both_files(tmp_path, runner):
+    d, p = template("rooms-solvable")
+    result = runner.invoke(app, ["compile", str(d), str(p), "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "domain.pddl").exists() and (tmp_path / "problem.pddl").exists()
+
+
+def test_plan_json_has_the_documented_keys_and_dsl_names(runner):
+    d, p = template("rooms-solvable")
+    result = runner.invoke(app, ["plan", str(d), str(p), "--format", "json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) == {"status", "planner", "cost", "plan"}
+    assert data["status"] == "solved" and data["cost"] == 5
+    assert data["plan"][2] == {
+        "action": "openDoor",
+        "args": ["door12", "hand1", "key12", "room1", "room2"],
+    }
+
+
+def test_plan_text_and_unsolvable_exit_code(runner):
+    d, p = template("rooms-case2")
+    result = runner.invoke(app, ["plan", str(d), str(p)])
+    assert result.exit_code == 4 and "unsolvable" in result.stdout
+    d, p = template("rooms-solvable")
+    result = runner.invoke(app, ["plan", str(d), str(p), "-p", "enhsp-opt"])
+    assert result.exit_code == 0 and "cost 5" in result.stdout
+    assert "openDoor(door12, hand1, key12, room1, room2)" in result.stdout
+
+
+def test_plan_with_unknown_or_unfit_planner_exits_3(runner):
+    d, p = template("greet")
+    result = runner.invoke(app, ["plan", str(d), str(p), "-p", "nope"])
+    assert result.exit_code == 3 and "expected one of" in result.stderr
+    result = runner.invoke(app, ["plan", str(d), str(p), "-p", "fast-downward-opt"])
+    assert result.exit_code == 3 and "lacks conditional_effects" in result.stderr
+
+
+def test_engines_lists_capabilities_and_fit(runner):
+    d, p = template("greet")
+    result = runner.invoke(app, ["engines", str(d), str(p)])
+    assert result.exit_code == 0, result.output
+    rows = {
+        line.split("│")[1].strip(): line
+        for line in result.stdout.splitlines()
+        if line.startswith("│")
+    }
+    assert "no: lacks cond-eff" in rows["fast-downward-opt"]
+    assert "ignores" in rows["fast-downward"] and "ignores" in rows["enhsp"]
+    assert rows["fd-hmax"].rstrip("│ ").endswith("yes")

@@ -1,0 +1,94 @@
+"""Planners: every registered planner on every template (real planners, no fakes), and the
+capabilities the registry claims, checked against what the planners really do."""
+
+from __future__ import annotations
+
+import pytest
+from unified_planning.engines import PlanGenerationResultStatus as S
+
+from va2pddl import api
+from va2pddl.engines import AUTO_ORDER, PLANNERS, planner
+from va2pddl.engines.solve import _status
+from va2pddl.errors import PlannerChoiceError
+from va2pddl.model import features
+
+from .conftest import TEMPLATE_TASKS, load
+
+
+@pytest.mark.parametrize("template_name", sorted(TEMPLATE_TASKS))
+@pytest.mark.parametrize("planner_name", sorted(PLANNERS))
+def test_every_planner_on_every_template(planner_name, template_name):
+    """A planner that claims what a template needs gets its known answer; one that does
+    not is refused before it is called, naming what it lacks."""
+    task = load(template_name)
+    needed = features(task.domain.actions, task.problem.goal)
+    p = PLANNERS[planner_name]
+    if p.lacks(needed):
+        with pytest.raises(PlannerChoiceError, match="lacks"):
+            api.plan(task, planner_name)
+        return
+    result = api.plan(task, planner_name, timeout=120)
+    optimum = TEMPLATE_TASKS[template_name][2]
+    if optimum is None:
+        assert result.outcome.status == "unsolvable", result.outcome.reason
+    else:
+        assert result.outcome.status == "solved", result.outcome.reason
+        if p.optimal:
+            assert result.outcome.optimal and result.cost == optimum
+
+
+def test_a_claimed_lack_is_real_lmcut_rejects_genuine_conditional_effects():
+    """Called anyway, fast-downward-opt stops on the greet template (FD exit code 34)."""
+    from va2pddl.engines import solve
+    from va2pddl.pddl import to_up
+
+    outcome = solve(to_up(load("greet")), PLANNERS["fast-downward-opt"])
+    assert outcome.status == "error" and "does not support" in outcome.reason
+
+
+def test_the_self_cancelling_conditional_effect_is_no_real_condition():
+    assert "conditional_effects" not in features(load("moveto").domain.actions)
+    assert "conditional_effects" in features(load("greet").domain.actions)
+
+
+def test_auto_picks_a_planner_that_fits():
+    assert planner("auto", features(load("rooms-solvable").domain.actions)).name == AUTO_ORDER[0]
+    chosen = planner("auto", features(load("greet").domain.actions))
+    assert "conditional_effects" in chosen.supports and chosen.optimal
+
+
+def test_default_planner_solves_the_genuine_conditional_effect_optimally():
+    result = api.plan(load("greet"))
+    assert result.outcome.status == "solved" and result.cost == 3
+    assert [s.action for s in result.outcome.plan] == ["moveTo", "wave"]
+
+
+def test_the_goal_needs_the_conditional_delete_over_l1():
+    """isNear(sofa) is false in the goal: only moveTo's (¬isNear(L1) ← isNear(L1)) does it."""
+    result = api.plan(load("moveto"), "fast-downward-opt")
+    assert [str(s) for s in result.outcome.plan] == ["moveTo(tv, kitchen)"]
+
+
+def test_unknown_planner_lists_the_ones_on_offer():
+    with pytest.raises(PlannerChoiceError) as e:
+        planner("nope")
+    assert "fast-downward-opt" in str(e.value) and "auto" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "up_status, log, expected",
+    [
+        (S.UNSOLVABLE_PROVEN, "Grounding..\nProblem unsolvable", "unsolvable"),
+        (
+            S.UNSOLVABLE_PROVEN,
+            "SEVERE: java.lang.RuntimeException: bad input\nUnsolvable Problem",
+            "error",
+        ),
+        (S.UNSOLVABLE_INCOMPLETELY, "", "unknown"),
+        (S.TIMEOUT, "", "timeout"),
+        (S.UNSUPPORTED_PROBLEM, "", "error"),
+        (S.INTERNAL_ERROR, "", "error"),
+    ],
+)
+def test_a_status_is_not_believed_on_its_face(up_status, log, expected):
+    assert _status(up_status, False, log)[0] == expected

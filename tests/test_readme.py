@@ -1,0 +1,41 @@
+"""The README's snippets run: its DSL example plans, and its first command's parts work."""
+
+from __future__ import annotations
+
+import re
+import shlex
+
+from va2pddl import api
+from va2pddl.cli import app
+from va2pddl.dsl import parse
+from va2pddl.model import build
+
+from .conftest import ROOT
+
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def test_the_dsl_example_parses_and_plans():
+    (block,) = re.findall(r"## The DSL.*?```\n(.*?)```", README, re.S)
+    task = build(parse(block, "README.md"))
+    result = api.plan(task)
+    assert result.outcome.status == "solved" and result.cost == 1
+
+
+def test_the_install_command_runs_compile_and_plan(tmp_path, runner, monkeypatch):
+    (command,) = re.findall(r"```sh\n(bash scripts/install.sh .*?)\n```", README)
+    parts = [shlex.split(p) for p in command.split("&&")]
+    assert parts[0] == ["bash", "scripts/install.sh"]
+    monkeypatch.chdir(ROOT)
+    for argv in parts[1:]:
+        assert argv[0] == "va2pddl"
+        args = [str(tmp_path / "out") if a == "out" else a for a in argv[1:]]
+        result = runner.invoke(app, args)
+        assert result.exit_code == 0, result.output
+    assert (tmp_path / "out" / "problem.pddl").exists()
+
+
+def test_the_test_command_is_what_ci_runs():
+    (command,) = re.findall(r"```sh\n(python3 -m pytest[^\n]*)\n```", README)
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert ci.strip().splitlines()[-1] == command

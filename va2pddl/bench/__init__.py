@@ -1,0 +1,1 @@
+"""Benchmark families and runners (they sit on top of the api)."""

@@ -1,0 +1,167 @@
+"""The `va2pddl` command: typed options, a docstring, and one call into the library each."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from . import api
+from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
+from .engines import planner as resolve_planner
+from .errors import ExitCode, Va2pddlError
+from .model import features
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="Explain why a classical planner finds no plan, with virtual actions (Cui & Chen).",
+)
+out = Console(highlight=False, soft_wrap=True)
+if not out.is_terminal:
+    out = Console(highlight=False, soft_wrap=True, width=120)
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+class Format(str, Enum):
+    text = "text"
+    json = "json"
+
+
+DomainArg = Annotated[Path, typer.Argument(help="DSL file with the domain (and maybe the task).")]
+ProblemArg = Annotated[Path | None, typer.Argument(help="DSL file with init and goal.")]
+PlannerOpt = Annotated[
+    str, typer.Option("--planner", "-p", help="A planner of `va2pddl engines`, or auto.")
+]
+TimeoutOpt = Annotated[
+    float | None, typer.Option("--timeout", "-t", min=0.1, help="Seconds for the planner.")
+]
+_SHORT = {
+    "action_costs": "costs",
+    "negative_preconditions": "neg",
+    "disjunctive_preconditions": "or",
+    "conditional_effects": "cond-eff",
+    "forall_effects": "forall",
+}
+FormatOpt = Annotated[Format, typer.Option("--format", "-f", help="Output format.")]
+
+
+def _fail(e: Va2pddlError) -> None:
+    err.print(
+        f"[bold red]error:[/] {e}", markup=True, highlight=False
+    ) if err.is_terminal else print(f"error: {e}", file=sys.stderr)
+    raise typer.Exit(int(e.exit_code))
+
+
+@app.command("compile")
+def compile_cmd(
+    domain: DomainArg,
+    problem: ProblemArg = None,
+    output: Annotated[Path, typer.Option("--output", "-o", help="Directory for the PDDL.")] = Path(
+        "out"
+    ),
+) -> None:
+    """Write the task as PDDL with action costs: OUTPUT/domain.pddl and OUTPUT/problem.pddl."""
+    try:
+        task = api.load(domain, problem)
+        written = api.compile_pddl(task, output, api.task_name(domain, problem))
+    except Va2pddlError as e:
+        _fail(e)
+    for path in written:
+        out.print(str(path))
+
+
+@app.command("plan")
+def plan_cmd(
+    domain: DomainArg,
+    problem: ProblemArg = None,
+    planner: PlannerOpt = DEFAULT_PLANNER,
+    timeout: TimeoutOpt = None,
+    fmt: FormatOpt = Format.text,
+) -> None:
+    """Solve the task with one planner call and print the plan in the DSL's names."""
+    try:
+        task = api.load(domain, problem)
+        result = api.plan(task, planner, timeout, api.task_name(domain, problem))
+    except Va2pddlError as e:
+        _fail(e)
+    o = result.outcome
+    if fmt is Format.json:
+        steps = (
+            None if o.plan is None else [{"action": s.action, "args": list(s.args)} for s in o.plan]
+        )
+        out.print_json(
+            json.dumps(
+                {"status": o.status, "planner": o.planner, "cost": result.cost, "plan": steps}
+            )
+        )
+    elif o.plan is not None:
+        quality = "optimal" if o.optimal else "not proven optimal"
+        out.print(f"solved by {o.planner} ({quality}), cost {result.cost}, {len(o.plan)} steps")
+        for i, s in enumerate(o.plan, 1):
+            out.print(f"{i:4}. {s}")
+    else:
+        out.print(f"{o.status} ({o.planner}): {o.reason or 'the planner proved there is no plan'}")
+    code = {
+        "solved": ExitCode.OK,
+        "unsolvable": ExitCode.NO_PLAN,
+        "unknown": ExitCode.LIMIT,
+        "timeout": ExitCode.LIMIT,
+    }.get(o.status, ExitCode.PLANNER_ERROR)
+    raise typer.Exit(int(code))
+
+
+@app.command("engines")
+def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  # type: ignore[assignment]
+    """List the planners, what each supports, and whether each fits the given task."""
+    try:
+        needed = None
+        if domain is not None:
+            task = api.load(domain, problem)
+            needed = features(task.domain.actions, task.problem.goal if task.problem else ())
+    except Va2pddlError as e:
+        _fail(e)
+    installed = set(oneshot_names())
+    java = shutil.which("java") is not None
+    table = Table(title="planners (yes = verified by va2pddl's tests, unless marked)")
+    for col in ("name", "usable", "optimal", *_SHORT.values()):
+        table.add_column(col, no_wrap=True)
+    if needed is not None:
+        table.add_column("fits the task", no_wrap=True)
+    others = sorted(installed - {p.engine for p in PLANNERS.values()})
+    entries = list(PLANNERS.values()) + [resolve_planner(n) for n in others]
+    for p in entries:
+        usable = p.engine in installed and (java or "enhsp" not in p.engine)
+        why = "yes" if usable else ("no: java not found" if p.engine in installed else "no")
+        marks = [
+            ("ignores" if f == "action_costs" else "no") if f not in p.supports else "yes"
+            for f in FEATURES
+        ]
+        row = [p.name, why, "yes" if p.optimal else "no", *marks]
+        if needed is not None:
+            lacks = p.lacks(needed)
+            row.append("yes" if not lacks else "no: lacks " + ", ".join(_SHORT[f] for f in lacks))
+        table.add_row(*row)
+    out.print(table)
+    for p in entries:
+        out.print(f"  {p.name}: {p.note}" + ("" if p.verified else " (unverified)"))
+    out.print(f"  auto (the default): the first of {', '.join(AUTO_ORDER)} that fits the task")
+    if needed is not None:
+        shown = ", ".join(_SHORT[f] for f in FEATURES if f in needed)
+        out.print(f"the task needs: {shown}")
+
+
+def main() -> None:
+    """Console entry point."""
+    app()
+
+
+if __name__ == "__main__":
+    main()
