@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -9,7 +10,10 @@ from .dsl import parse_file
 from .engines import DEFAULT_PLANNER, Outcome, planner, solve
 from .errors import Va2pddlError
 from .model import Task, build, features
+from .explain import Explanation, explanation
+from .orchestrate import Orchestrator
 from .pddl import to_up, write_pddl
+from .virtual import VirtualSet, default_max_steps, virtual_actions
 
 
 def load(domain: str | Path, problem: str | Path | None = None) -> Task:
@@ -53,3 +57,41 @@ def plan(
         costs = {a.name: a.cost for a in task.domain.actions}
         cost = sum(costs[s.action] for s in outcome.plan)
     return PlanResult(outcome, cost)
+
+
+def virtual(
+    task: Task, max_steps: int | None = None, no_virtual: tuple[str, ...] = ()
+) -> VirtualSet:
+    """The virtual actions of the task's domain (Algorithm 1) with the paper's costs."""
+    n = max_steps if max_steps is not None else default_max_steps(len(task.objects))
+    return virtual_actions(task.domain, n, no_virtual)
+
+
+def compile_with_virtual(task: Task, out_dir: str | Path, kinds: tuple[str, ...],
+                         vset: VirtualSet, name: str = "task") -> list[Path]:
+    """Write the PDDL with the virtual actions of the given kinds added."""
+    actions = task.domain.actions + tuple(a for a in vset.all if a.kind in kinds)
+    return write_pddl(to_up(task, actions, name=name), out_dir,
+                      with_problem=task.problem is not None)
+
+
+def explain(
+    task: Task,
+    planner_name: str = DEFAULT_PLANNER,
+    max_steps: int | None = None,
+    no_virtual: tuple[str, ...] = (),
+    timeout: float | None = None,
+    call_timeout: float | None = None,
+    progress: Callable[[str], None] = lambda _m: None,
+) -> Explanation:
+    """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2)."""
+    if task.problem is None:
+        raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
+    vset = virtual(task, max_steps, no_virtual)
+    needed = features(task.domain.actions + vset.all, task.problem.goal)
+    p = planner(planner_name, needed)
+    if not p.optimal:
+        progress(f"warning: {p.name} does not minimise cost, so it may use more virtual "
+                 f"actions than needed")
+    run = Orchestrator(task, vset, p, timeout, call_timeout, progress).run()
+    return explanation(run, task, vset)

@@ -33,6 +33,10 @@ class Planner:
     supports: frozenset[str] = _ALL
     note: str = ""
     verified: bool = True  # False: capabilities are the engine's own claim
+    # A planner whose "unsolvable" is checked by this one before it is believed: ENHSP's
+    # heuristic overflows on long plans (seen on a 100-room corridor) and it then prints
+    # "unsolvable".
+    confirm_with: str | None = None
 
     def lacks(self, needed: frozenset[str]) -> list[str]:
         """The needed features this planner cannot handle (costs it merely ignores are not)."""
@@ -57,7 +61,10 @@ PLANNERS: dict[str, Planner] = {
             optimal=True,
             note="Fast Downward A* with h^max: optimal, and plans conditional effects",
         ),
-        Planner("enhsp-opt", "enhsp-opt", optimal=True, note="ENHSP A* with h^rmax (Java)"),
+        Planner(
+            "enhsp-opt", "enhsp-opt", optimal=True, confirm_with="fd-hmax",
+            note="ENHSP A* with h^rmax (Java); a proof of no plan is confirmed by fd-hmax",
+        ),
         Planner(
             "fast-downward",
             "fast-downward",

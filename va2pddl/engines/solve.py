@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
 from unified_planning.model import Problem
@@ -90,7 +90,25 @@ def _from_up(name: str) -> Planner:
 
 
 def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome:
-    """Call planner `p` once on `problem`, within `timeout` seconds (None: no limit)."""
+    """Call planner `p` once on `problem`, within `timeout` seconds (None: no limit).
+
+    A proof of no plan by a planner with `confirm_with` is checked by that planner in the
+    time left; if it disagrees, its answer is returned, with the reason.
+    """
+    outcome = _solve_once(problem, p, timeout)
+    if outcome.status != "unsolvable" or p.confirm_with is None:
+        return outcome
+    left = None if timeout is None else max(timeout - outcome.seconds, 0.1)
+    check = _solve_once(problem, PLANNERS[p.confirm_with], left)
+    seconds = outcome.seconds + check.seconds
+    if check.status == "unsolvable":
+        return replace(outcome, seconds=seconds)
+    return replace(check, planner=p.name, optimal=False, seconds=seconds,
+                   reason=f"{p.name} answered unsolvable, but {p.confirm_with} answered "
+                   f"{check.status}" + (f" ({check.reason})" if check.reason else ""))
+
+
+def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
     env = environment()
     start = time.perf_counter()
     with env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine:

@@ -1,0 +1,217 @@
+"""The progressive stages of Sec. 5.1 as data, and one loop over them.
+
+Stage 0 plans with the normal actions, stage 1 adds the full virtual actions, stage 2 adds
+the semi ones and runs the goal-list loop, stage 3 checks static preconditions. Every
+planner call is recorded (stage, goal, status, seconds).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+from .dsl.syntax import Atom, Not
+from .engines import Outcome, Planner, Step, solve
+from .model import FULL, SEMI, Action, Problem, Task
+from .pddl import to_up
+from .static_check import Finding, check
+from .virtual import VirtualSet, disable, ground_effect
+
+Goal = tuple[Atom | Not, ...]
+
+#: the goal-list loop stops after this many subgoals without a verdict
+MAX_GOALS = 50
+
+
+def show_goal(goal: Goal) -> str:
+    """`robAt(room5)`, `not robAt(room0)`, conjunctions joined by ` & `."""
+    return " & ".join(str(g) for g in goal)
+
+
+@dataclass(frozen=True)
+class Stage:
+    number: int
+    title: str
+    kinds: tuple[str, ...]  # virtual kinds in the action set
+    run: str  # the method of Orchestrator that carries the stage out
+
+
+STAGES = (
+    Stage(0, "normal actions", (), "_plan_once"),
+    Stage(1, "+ full virtual actions", (FULL,), "_plan_once"),
+    Stage(2, "+ semi virtual actions, goal-list loop", (FULL, SEMI), "_goal_list"),
+    Stage(3, "static preconditions", (FULL, SEMI), "_static"),
+)
+
+
+@dataclass(frozen=True)
+class Call:
+    stage: int
+    goal: str
+    status: str
+    seconds: float
+
+
+@dataclass(frozen=True)
+class Run:
+    """What the stages found. `verdict` is one of the explanation statuses."""
+
+    verdict: str
+    stage: int
+    planner: str
+    plan: tuple[Step, ...] | None = None
+    goal_list: tuple[Goal, ...] = ()
+    ring: tuple[Goal, ...] | None = None
+    findings: tuple[Finding, ...] = ()
+    calls: tuple[Call, ...] = ()
+    reason: str = ""  # why a run is unexplained
+    limited: bool = False  # stopped by a time limit or an incomplete search
+    reached_alone: Goal | None = None  # a subgoal planned with no virtual step
+
+
+@dataclass
+class Orchestrator:
+    """Runs the stages for one task with one planner."""
+
+    task: Task
+    virtual: VirtualSet
+    planner: Planner
+    timeout: float | None = None  # in total
+    call_timeout: float | None = None  # per planner call
+    progress: Callable[[str], None] = lambda _msg: None
+    calls: list[Call] = field(default_factory=list)
+    _start: float = field(default_factory=time.perf_counter)
+    _last_plan: tuple[Step, ...] | None = None
+    _goals: list[Goal] = field(default_factory=list)
+    _last_actions: tuple[Action, ...] = ()
+    _last_task: Task | None = None
+
+    def run(self) -> Run:
+        for stage in STAGES:
+            if self._skip(stage):
+                self.progress(f"stage {stage.number} ({stage.title}): skipped, it cannot differ")
+                continue
+            self.progress(f"stage {stage.number} ({stage.title})")
+            verdict = getattr(self, stage.run)(stage)
+            if verdict is not None:
+                return replace(verdict, calls=tuple(self.calls))
+        return self._verdict("unexplained", 3, reason="no stage found a cause")
+
+    def _skip(self, stage: Stage) -> bool:
+        if stage.number == 1:
+            return not self.virtual.full
+        if stage.number == 2:
+            return not self.virtual.semi
+        return False
+
+    # -- the stages --------------------------------------------------------------------
+
+    def _plan_once(self, stage: Stage) -> Run | None:
+        """Stages 0 and 1: one call for the goal G."""
+        assert self.task.problem is not None
+        goal = self.task.problem.goal
+        outcome = self._call(stage, goal, self._actions(stage), self.task)
+        self._goals = [goal]
+        if outcome.status == "unsolvable":
+            return None
+        if outcome.status != "solved":
+            return self._stopped(stage, outcome)
+        assert outcome.plan is not None
+        if stage.number == 0:
+            return self._verdict("solved", 0, plan=outcome.plan)
+        return self._verdict("lack_of_action", stage.number, plan=outcome.plan)
+
+    def _goal_list(self, stage: Stage) -> Run | None:
+        """Stage 2: the goal-list loop with ring detection (Sec. 5.1, steps 1-7)."""
+        assert self.task.problem is not None
+        goals: list[Goal] = [self.task.problem.goal]
+        self._goals = goals
+        kinds = {a.name: a for a in self.virtual.all}
+        while len(goals) <= MAX_GOALS:
+            g = goals[-1]
+            task, actions = self._disabled(g, self._actions(stage))
+            outcome = self._call(stage, g, actions, task)
+            if outcome.status == "unsolvable":
+                self._last_actions, self._last_task = actions, task
+                return None  # on to stage 3 with g, the last goal of L
+            if outcome.status != "solved":
+                return self._stopped(stage, outcome)
+            assert outcome.plan is not None
+            steps = [(s, kinds.get(s.action)) for s in outcome.plan]
+            if any(v is not None and v.kind == FULL for _, v in steps):
+                return self._verdict("lack_of_action_and_layout", 2, plan=outcome.plan)
+            semi = next(((s, v) for s, v in steps if v is not None and v.kind == SEMI), None)
+            if semi is None:
+                # g is reached with normal actions alone, yet the plan one level up needed a
+                # virtual step for it: g cannot be had where that plan needs it (README).
+                return self._verdict("layout", 2, plan=outcome.plan, reached_alone=g)
+            step, action = semi
+            new_goal: Goal = (ground_effect(action, step.args),)
+            if new_goal in goals:
+                ring = tuple(goals[goals.index(new_goal):])
+                return self._verdict("layout", 2, plan=outcome.plan, ring=ring)
+            goals.append(new_goal)
+        return self._verdict("unexplained", 2, reason=f"the goal list grew past {MAX_GOALS}")
+
+    def _static(self, stage: Stage) -> Run | None:
+        """Stage 3: the static preconditions of the last goal's achievers (Table 6)."""
+        goal = self._goals[-1] if self._goals else ()
+        task = self._last_task or self.task
+        actions = self._last_actions or self._actions(stage)
+        self.progress(f"  checking the static preconditions of the achievers of "
+                      f"{show_goal(goal)}")
+        findings = tuple(check(task, actions, goal))
+        if findings:
+            return self._verdict("static_unmet", 3, findings=findings)
+        return self._verdict("unexplained", 3, reason="every static precondition can be met")
+
+    # -- helpers -----------------------------------------------------------------------
+
+    def _actions(self, stage: Stage) -> tuple[Action, ...]:
+        virtual = tuple(a for a in self.virtual.all if a.kind in stage.kinds)
+        return self.task.domain.actions + virtual
+
+    def _disabled(self, goal: Goal, actions: tuple[Action, ...]) -> tuple[Task, tuple[Action, ...]]:
+        """The task for goal g, with the virtual actions whose effect is in g switched off."""
+        assert self.task.problem is not None
+        p = self.task.problem
+        task = Task(self.task.domain, Problem(p.objects, p.init, goal))
+        normal = self.task.domain.actions
+        task, virtual = disable(task, actions[len(normal):], goal)
+        return task, normal + virtual
+
+    def _call(self, stage: Stage, goal: Goal, actions: tuple[Action, ...], task: Task) -> Outcome:
+        limit = self._remaining()
+        shown = show_goal(goal)
+        if limit is not None and limit <= 0:
+            outcome = Outcome("timeout", self.planner.name, reason="the total time limit was "
+                              "reached")
+        else:
+            self.progress(f"  planning for {shown} with {self.planner.name} "
+                          f"({len(actions)} action schemas)")
+            outcome = solve(to_up(task, actions), self.planner, limit)
+        self.calls.append(Call(stage.number, shown, outcome.status, round(outcome.seconds, 3)))
+        self.progress(f"  -> {outcome.status} in {outcome.seconds:.2f} s"
+                      + (f" ({outcome.reason})" if outcome.reason else ""))
+        if outcome.plan is not None:
+            self._last_plan = outcome.plan
+        return outcome
+
+    def _remaining(self) -> float | None:
+        limits = [t for t in (self.call_timeout,) if t is not None]
+        if self.timeout is not None:
+            limits.append(self.timeout - (time.perf_counter() - self._start))
+        return min(limits) if limits else None
+
+    def _stopped(self, stage: Stage, outcome: Outcome) -> Run:
+        """A timeout, an incomplete search or an error: reported as such, never explained."""
+        limited = outcome.status in ("timeout", "unknown")
+        return self._verdict("unexplained", stage.number, limited=limited,
+                             reason=f"stage {stage.number} stopped: {outcome.status}"
+                             + (f" ({outcome.reason})" if outcome.reason else ""))
+
+    def _verdict(self, verdict: str, stage: int, **kw) -> Run:
+        kw.setdefault("plan", self._last_plan if verdict != "solved" else None)
+        return Run(verdict, stage, self.planner.name, goal_list=tuple(self._goals),
+                   calls=tuple(self.calls), **kw)

@@ -1,0 +1,204 @@
+"""Stage 3 (Sec. 5.1, Table 6): which static preconditions no grounding can meet.
+
+For the achievers of the last goal, it finds the static preconditions that no grounding
+consistent with that goal meets. If every achiever has some grounding, it does the same for
+the normal and virtual achievers of their dynamic preconditions (the former first, as the
+paper says). Pure model logic: no planner is called.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
+
+from .dsl.syntax import And, Atom, Const, Not, Var, When, conjuncts, dnf
+from .model import NORMAL, Action, Task
+from .virtual import DISABLED_PREFIX
+
+Binding = dict[str, str]
+
+#: groundings of one achiever's static part examined at most (the rest are not needed to
+#: find an atom that none meets)
+MAX_BINDINGS = 2000
+
+
+@dataclass(frozen=True)
+class Finding:
+    """An achiever whose static preconditions cannot be met, and what it was needed for."""
+
+    unmet: tuple[Atom, ...]  # with the known constants filled in
+    achiever: str  # the achiever, e.g. pickup(key14,G,L,R)
+    needed: str  # the literal it would achieve, e.g. isHeld(key14,G)
+    needed_by: str | None  # the goal-related action that needs it, e.g. openDoor(door14,...)
+    virtual: bool = False  # the achiever is a virtual action
+
+
+def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...]) -> list[Finding]:
+    """The static preconditions that block every way to `goal` (empty: none found)."""
+    assert task.problem is not None
+    statics = {p.name for p in task.domain.predicates if p.static}
+    facts: dict[str, set[tuple[str, ...]]] = defaultdict(set)
+    for f in task.problem.init:
+        facts[f.pred].add(tuple(str(a) for a in f.args))
+    ctx = _Context(statics, facts, actions, frozenset(
+        (f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init))
+    open_goals = [g for g in goal if not ctx.holds(g, {})]
+    # The goal-related actions first.
+    first: list[Finding] = []
+    possible: list[tuple[Action, list[Binding], Atom | Not]] = []
+    for g in open_goals:
+        for a, theta in ctx.achievers(g, {}):
+            if ctx.switched_off(a, theta):
+                continue  # the goal-list loop disabled it for this goal: no static cause
+            groundings = list(ctx.groundings(a, theta))
+            if groundings:
+                possible.append((a, groundings, g))
+            else:
+                first.append(ctx.finding(a, theta, g, None))
+        if not any(p[2] == g for p in possible) and any(f.needed == _lit(g, {}) for f in first):
+            return first
+    # Then the achievers of their dynamic preconditions.
+    second: list[Finding] = []
+    for a, groundings, _ in possible:
+        for pre in _dynamic_preconditions(a, statics):
+            blocked: list[Finding] = []
+            for theta in groundings:
+                if ctx.holds(pre, theta):
+                    blocked = []
+                    break
+                achievers = [(b, t) for b, t in ctx.achievers(pre, theta)
+                             if not ctx.switched_off(b, t)]
+                if any(next(ctx.groundings(b, t), None) is not None for b, t in achievers):
+                    blocked = []
+                    break
+                needed = _lit(pre, theta)
+                blocked += [replace(ctx.finding(b, t, pre, _show(a, theta)), needed=needed)
+                            for b, t in achievers]
+            second += blocked
+    # One finding an achiever and need: other groundings of the same action say the same.
+    unique: dict[tuple, Finding] = {}
+    for f in first + second:
+        unique.setdefault((f.unmet, f.achiever, f.needed), f)
+    return list(unique.values())
+
+
+class _Context:
+    def __init__(self, statics, facts, actions, init):
+        self.statics, self.facts, self.actions, self.init = statics, facts, actions, init
+
+    def holds(self, lit: Atom | Not, theta: Binding) -> bool:
+        """True when the literal holds initially for every value of its unbound variables."""
+        atom = lit.atom if isinstance(lit, Not) else lit
+        args = [_value(t, theta) for t in atom.args]
+        if any(a is None for a in args):
+            return False
+        return ((atom.pred, tuple(args)) in self.init) != isinstance(lit, Not)
+
+    def achievers(self, lit: Atom | Not, theta: Binding) -> Iterator[tuple[Action, Binding]]:
+        """Each action with an effect that unifies with `lit` under theta, and its binding."""
+        atom = lit.atom if isinstance(lit, Not) else lit
+        want = [_value(t, theta) for t in atom.args]
+        for a in self.actions:
+            for e_atom, positive in a.literal_effects():
+                if e_atom.pred != atom.pred or positive == isinstance(lit, Not):
+                    continue
+                binding: Binding = {}
+                if all(_unify(t, w, binding) for t, w in zip(e_atom.args, want)):
+                    yield a, binding
+
+    def groundings(self, a: Action, theta: Binding) -> Iterator[Binding]:
+        """Bindings that meet the static part of a's precondition (some DNF case of it)."""
+        count = 0
+        for case in dnf(_precondition_with_conditions(a)):
+            atoms = [lit for lit in case if isinstance(lit, Atom) and lit.pred in self.statics]
+            negated = [lit.atom for lit in case
+                       if isinstance(lit, Not) and lit.atom.pred in self.statics]
+            for b in self._join(atoms, dict(theta)):
+                if any(self._is_fact(x, b) for x in negated):
+                    continue  # e.g. a grounding switched off by va_disabled_*
+                yield b
+                count += 1
+                if count >= MAX_BINDINGS:
+                    return
+
+    def switched_off(self, a: Action, theta: Binding) -> bool:
+        """True when theta grounds `a` where a `va_disabled_*` fact switches it off."""
+        return any(
+            isinstance(x, Not) and x.atom.pred.startswith(DISABLED_PREFIX)
+            and self._is_fact(x.atom, theta)
+            for x in conjuncts(a.precondition)
+        )
+
+    def _is_fact(self, atom: Atom, theta: Binding) -> bool:
+        args = [_value(t, theta) for t in atom.args]
+        return None not in args and tuple(args) in self.facts.get(atom.pred, ())
+
+    def _join(self, atoms: list[Atom], theta: Binding) -> Iterator[Binding]:
+        if not atoms:
+            yield theta
+            return
+        first, rest = atoms[0], atoms[1:]
+        for row in self.facts.get(first.pred, ()):
+            b = dict(theta)
+            if all(_unify(t, v, b) for t, v in zip(first.args, row)):
+                yield from self._join(rest, b)
+
+    def finding(self, a: Action, theta: Binding, lit: Atom | Not, needed_by: str | None):
+        """Why `a` has no grounding under theta: the static atoms that no fact matches,
+        or, when each alone is met, all of them (they cannot be met together)."""
+        unmet: list[Atom] = []
+        for case in dnf(_precondition_with_conditions(a)):
+            atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
+            alone = [x for x in atoms if next(self._join([x], dict(theta)), None) is None]
+            unmet += [_fill(x, theta) for x in (alone or atoms) if _fill(x, theta) not in unmet]
+        return Finding(tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by,
+                       a.kind != NORMAL)
+
+
+def _precondition_with_conditions(a: Action):
+    """The precondition; for an achiever through a conditional effect, its condition too."""
+    conds = [e.condition for e in a.effects if isinstance(e, When)]
+    return And((a.precondition, *conds)) if conds else a.precondition
+
+
+def _dynamic_preconditions(a: Action, statics: set[str]) -> list[Atom]:
+    """Positive dynamic atoms that every case of the precondition requires."""
+    cases = dnf(a.precondition)
+    common = None
+    for case in cases:
+        atoms = {x for x in case if isinstance(x, Atom) and x.pred not in statics}
+        common = atoms if common is None else common & atoms
+    order = [x for x in (cases[0] if cases else ()) if isinstance(x, Atom)]
+    return [x for x in order if common and x in common]
+
+
+def _value(t, theta: Binding) -> str | None:
+    return theta.get(t.name) if isinstance(t, Var) else t.name
+
+
+def _unify(t, value: str | None, binding: Binding) -> bool:
+    if value is None:
+        return True
+    if isinstance(t, Const):
+        return t.name == value
+    old = binding.get(t.name)
+    if old is None:
+        binding[t.name] = value
+        return True
+    return old == value
+
+
+def _fill(atom: Atom, theta: Binding) -> Atom:
+    return Atom(atom.pred, tuple(Const(theta[t.name]) if isinstance(t, Var) and t.name in theta
+                                 else t for t in atom.args))
+
+
+def _show(a: Action, theta: Binding) -> str:
+    return f"{a.name}({','.join(theta.get(p, p) for p in a.params)})"
+
+
+def _lit(lit: Atom | Not, theta: Binding) -> str:
+    atom = lit.atom if isinstance(lit, Not) else lit
+    text = str(_fill(atom, theta))
+    return f"not {text}" if isinstance(lit, Not) else text

@@ -1,0 +1,160 @@
+"""virtual_actions(domain) -> VirtualSet: Algorithm 1 of the paper, with its costs (Sec. 5.1)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var
+from .errors import Va2pddlError
+from .model import FULL, NORMAL, SEMI, Action, Domain, Predicate, Problem, Task
+
+#: the step bound N when --max-steps is not given: max(MIN_STEPS, STEPS_PER_OBJECT * objects)
+MIN_STEPS = 100
+STEPS_PER_OBJECT = 4
+
+#: prefix of the static predicate that switches ground virtual actions off (Sec. 5.1 step 2)
+DISABLED_PREFIX = "va_disabled_"
+
+
+def default_max_steps(objects: int) -> int:
+    """N, the bound on the number of normal steps in a plan (the paper's second assumption).
+
+    A virtual action must cost more than any plan of normal actions the search may prefer to
+    it; C x N is that bound when a normal plan has at most N steps. A fixed N fails on large
+    worlds (a 252-room corridor needs a normal plan of more than 1000 steps), so N grows
+    with the objects: in the rooms world each object is passed, opened, picked up or put
+    down a bounded number of times.
+    """
+    return max(MIN_STEPS, STEPS_PER_OBJECT * objects)
+
+
+@dataclass(frozen=True)
+class VirtualSet:
+    """The full and semi virtual actions of a domain, and the C and N of their costs."""
+
+    full: tuple[Action, ...]
+    semi: tuple[Action, ...]
+    c: int
+    n: int
+
+    @property
+    def all(self) -> tuple[Action, ...]:
+        return self.full + self.semi
+
+    def kind_of(self, action_name: str) -> str:
+        for a in self.all:
+            if a.name == action_name:
+                return a.kind
+        return NORMAL
+
+
+def virtual_actions(
+    domain: Domain, max_steps: int, exclude: Iterable[str] = ()
+) -> VirtualSet:
+    """Algorithm 1: two virtual actions a dynamic predicate, semi where some action has the
+    literal (with its polarity, conditional effects included) among its effects, else full.
+
+    `exclude` names predicates that get none (as `novirtual` does in the domain file).
+    """
+    excluded = set(exclude)
+    unknown = sorted(excluded - {p.name for p in domain.dynamic})
+    if unknown:
+        raise Va2pddlError(
+            f"--no-virtual {unknown[0]}: not a dynamic predicate; expected one of: "
+            + ", ".join(p.name for p in domain.dynamic)
+        )
+    if max_steps < 1:
+        raise Va2pddlError(f"--max-steps must be at least 1, got {max_steps}")
+    produced = {(atom.pred, positive) for a in domain.actions for atom, positive in
+                a.literal_effects()}
+    c = max((a.cost for a in domain.actions), default=1) or 1
+    costs = {SEMI: c * max_steps, FULL: c * max_steps * max_steps}
+    names = {a.name.lower() for a in domain.actions}
+    full: list[Action] = []
+    semi: list[Action] = []
+    for p in domain.dynamic:
+        if not p.virtual or p.name in excluded:
+            continue
+        for positive in (True, False):
+            kind = SEMI if (p.name, positive) in produced else FULL
+            action = _virtual(p, positive, kind, costs[kind])
+            if action.name.lower() in names:
+                raise Va2pddlError(
+                    f"action {action.name} is also the name of a virtual action; rename it",
+                    domain.actions[[a.name.lower() for a in domain.actions].index(
+                        action.name.lower())].span,
+                )
+            (semi if kind == SEMI else full).append(action)
+    return VirtualSet(tuple(full), tuple(semi), c, max_steps)
+
+
+def _virtual(p: Predicate, positive: bool, kind: str, cost: int) -> Action:
+    """`X_e_s`: precondition R & not s, effect s; `X_d_s`: precondition R & s, effect -s."""
+    head = Atom(p.name, tuple(Var(v) for v in p.params))
+    assert p.requirement is not None  # every dynamic predicate has one (checked by the model)
+    guard = Not(head) if positive else head
+    effect: Add | Del = Add(head) if positive else Del(head)
+    name = f"{kind}_{'e' if positive else 'd'}_{p.name}"
+    return Action(name, p.params, And((p.requirement, guard)), (effect,), cost, kind, p.span)
+
+
+def effect_literal(action: Action) -> Atom | Not:
+    """The one effect of a virtual action, as a goal literal."""
+    (e,) = action.effects
+    return e.atom if isinstance(e, Add) else Not(e.atom)
+
+
+def ground_effect(action: Action, args: tuple[str, ...]) -> Atom | Not:
+    """The effect of a ground virtual step, as a ground goal literal."""
+    binding = dict(zip(action.params, args))
+    lit = effect_literal(action)
+    atom = lit.atom if isinstance(lit, Not) else lit
+    ground = Atom(atom.pred, tuple(Const(binding[str(t)]) if isinstance(t, Var) else t
+                                   for t in atom.args))
+    return Not(ground) if isinstance(lit, Not) else ground
+
+
+def disable(
+    task: Task, virtual: tuple[Action, ...], literals: tuple[Atom | Not, ...]
+) -> tuple[Task, tuple[Action, ...]]:
+    """Switch off the ground virtual actions whose effect is one of `literals` (Sec. 5.1,
+    step 2), leaving the other groundings of the same schema on.
+
+    Each such schema gets a fresh static predicate `va_disabled_<name>` with one fact a
+    disabled grounding, and the precondition `not va_disabled_<name>(params)`: only
+    negative preconditions, which every planner here supports, and no equality.
+    """
+    assert task.problem is not None
+    by_effect = {(_pred(effect_literal(v)), isinstance(effect_literal(v), Not)): v
+                 for v in virtual}
+    facts: dict[str, list[Atom]] = {}
+    for lit in literals:
+        v = by_effect.get((_pred(lit), isinstance(lit, Not)))
+        if v is not None:
+            atom = lit.atom if isinstance(lit, Not) else lit
+            facts.setdefault(v.name, []).append(Atom(DISABLED_PREFIX + v.name, atom.args))
+    if not facts:
+        return task, virtual
+    taken = {p.name.lower() for p in task.domain.predicates}
+    preds = list(task.domain.predicates)
+    actions = []
+    for v in virtual:
+        if v.name in facts:
+            name = DISABLED_PREFIX + v.name
+            if name.lower() in taken:
+                raise Va2pddlError(f"predicate {name} is reserved by va2pddl; rename it")
+            preds.append(Predicate(name, len(v.params), True, v.params))
+            guard = Not(Atom(name, tuple(Var(p) for p in v.params)))
+            v = Action(v.name, v.params, And((v.precondition, guard)), v.effects, v.cost,
+                       v.kind, v.span)
+        actions.append(v)
+    extra = tuple(f for fs in facts.values() for f in fs)
+    problem = Problem(task.problem.objects, task.problem.init + extra, task.problem.goal)
+    domain = Domain(tuple(preds), task.domain.actions, task.domain.constants)
+    return Task(domain, problem), tuple(actions)
+
+
+def _pred(lit: Atom | Not) -> str:
+    return (lit.atom if isinstance(lit, Not) else lit).pred
+
