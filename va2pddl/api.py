@@ -9,8 +9,8 @@ from pathlib import Path
 from .dsl import parse_file
 from .engines import DEFAULT_PLANNER, Outcome, planner, solve
 from .errors import Va2pddlError
-from .model import Task, build, features
 from .explain import Explanation, explanation
+from .model import Task, build, features
 from .orchestrate import Orchestrator
 from .pddl import to_up, write_pddl
 from .virtual import VirtualSet, default_max_steps, virtual_actions
@@ -67,12 +67,14 @@ def virtual(
     return virtual_actions(task.domain, n, no_virtual)
 
 
-def compile_with_virtual(task: Task, out_dir: str | Path, kinds: tuple[str, ...],
-                         vset: VirtualSet, name: str = "task") -> list[Path]:
+def compile_with_virtual(
+    task: Task, out_dir: str | Path, kinds: tuple[str, ...], vset: VirtualSet, name: str = "task"
+) -> list[Path]:
     """Write the PDDL with the virtual actions of the given kinds added."""
     actions = task.domain.actions + tuple(a for a in vset.all if a.kind in kinds)
-    return write_pddl(to_up(task, actions, name=name), out_dir,
-                      with_problem=task.problem is not None)
+    return write_pddl(
+        to_up(task, actions, name=name), out_dir, with_problem=task.problem is not None
+    )
 
 
 def explain(
@@ -91,7 +93,9 @@ def explain(
     needed = features(task.domain.actions + vset.all, task.problem.goal)
     p = planner(planner_name, needed)
     if not p.optimal:
-        progress(f"warning: {p.name} does not minimise cost, so it may use more virtual "
-                 f"actions than needed")
+        progress(
+            f"warning: {p.name} does not minimise cost, so it may use more virtual "
+            f"actions than needed"
+        )
     run = Orchestrator(task, vset, p, timeout, call_timeout, progress).run()
     return explanation(run, task, vset)

@@ -11,13 +11,16 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
-from . import api
+from . import api, report
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
 from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
-from .model import features
+from .model import FULL, SEMI, features
+from .pddl.write import write_atomically
 
 app = typer.Typer(
     add_completion=False,
@@ -33,6 +36,22 @@ err = Console(stderr=True, highlight=False, soft_wrap=True)
 class Format(str, Enum):
     text = "text"
     json = "json"
+
+
+class ReportFormat(str, Enum):
+    text = "text"
+    json = "json"
+    markdown = "markdown"
+
+
+class VirtualKinds(str, Enum):
+    none = "none"
+    full = "full"
+    semi = "semi"
+    all = "all"
+
+
+_KINDS = {"none": (), "full": (FULL,), "semi": (SEMI,), "all": (FULL, SEMI)}
 
 
 DomainArg = Annotated[Path, typer.Argument(help="DSL file with the domain (and maybe the task).")]
@@ -51,6 +70,24 @@ _SHORT = {
     "forall_effects": "forall",
 }
 FormatOpt = Annotated[Format, typer.Option("--format", "-f", help="Output format.")]
+NoVirtualOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--no-virtual",
+        help="A dynamic predicate that gets no virtual actions "
+        "(repeatable); `novirtual` in the domain file says the same.",
+    ),
+]
+MaxStepsOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--max-steps",
+        "-n",
+        min=1,
+        help="N, the step bound of the costs "
+        "(semi C*N, full C*N*N); default max(100, 4 x objects).",
+    ),
+]
 
 
 def _fail(e: Va2pddlError) -> None:
@@ -67,11 +104,18 @@ def compile_cmd(
     output: Annotated[Path, typer.Option("--output", "-o", help="Directory for the PDDL.")] = Path(
         "out"
     ),
+    virtual: Annotated[
+        VirtualKinds, typer.Option("--virtual", help="Virtual actions to add to the domain.")
+    ] = VirtualKinds.none,
+    no_virtual: NoVirtualOpt = None,
+    max_steps: MaxStepsOpt = None,
 ) -> None:
     """Write the task as PDDL with action costs: OUTPUT/domain.pddl and OUTPUT/problem.pddl."""
     try:
         task = api.load(domain, problem)
-        written = api.compile_pddl(task, output, api.task_name(domain, problem))
+        name = api.task_name(domain, problem)
+        vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
+        written = api.compile_with_virtual(task, output, _KINDS[virtual.value], vset, name)
     except Va2pddlError as e:
         _fail(e)
     for path in written:
@@ -115,6 +159,111 @@ def plan_cmd(
         "unknown": ExitCode.LIMIT,
         "timeout": ExitCode.LIMIT,
     }.get(o.status, ExitCode.PLANNER_ERROR)
+    raise typer.Exit(int(code))
+
+
+@app.command("virtual")
+def virtual_cmd(
+    domain: DomainArg,
+    problem: ProblemArg = None,
+    no_virtual: NoVirtualOpt = None,
+    max_steps: MaxStepsOpt = None,
+    fmt: FormatOpt = Format.text,
+) -> None:
+    """Print the virtual actions of the domain (Algorithm 1; the paper's Tables 4 and 5)."""
+    try:
+        task = api.load(domain, problem)
+        vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
+    except Va2pddlError as e:
+        _fail(e)
+    rows = [
+        {
+            "name": a.name,
+            "kind": a.kind,
+            "polarity": a.name.split("_")[1],
+            "predicate": a.name.split("_", 2)[2],
+            "parameters": list(a.params),
+            "precondition": str(a.precondition),
+            "effect": str(a.effects[0]),
+            "cost": a.cost,
+        }
+        for a in vset.semi + vset.full
+    ]
+    if fmt is Format.json:
+        out.print_json(json.dumps(rows))
+        return
+    table = Table(
+        title=f"virtual actions: {len(vset.semi)} semi, {len(vset.full)} full "
+        f"(C = {vset.c}, N = {vset.n})"
+    )
+    for col in ("action", "kind", "precondition", "effect", "cost"):
+        table.add_column(col)
+    for a, r in zip(vset.semi + vset.full, rows, strict=True):
+        table.add_row(
+            f"{a.name}({', '.join(a.params)})",
+            str(r["kind"]),
+            str(r["precondition"]),
+            str(r["effect"]),
+            str(r["cost"]),
+        )
+    out.print(table)
+
+
+@app.command("explain")
+def explain_cmd(
+    domain: DomainArg,
+    problem: ProblemArg = None,
+    planner: PlannerOpt = DEFAULT_PLANNER,
+    no_virtual: NoVirtualOpt = None,
+    max_steps: MaxStepsOpt = None,
+    timeout: Annotated[
+        float | None, typer.Option("--timeout", "-t", min=0.1, help="Seconds in total.")
+    ] = 600.0,
+    call_timeout: Annotated[
+        float | None, typer.Option("--call-timeout", min=0.1, help="Seconds a planner call.")
+    ] = None,
+    fmt: Annotated[ReportFormat, typer.Option("--format", "-f", help="Report format.")] = (
+        ReportFormat.text
+    ),
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help="Write the report to this file.")
+    ] = None,
+) -> None:
+    """Plan; when planning fails, find out why with virtual actions (stages 0 to 3)."""
+    try:
+        task = api.load(domain, problem)
+        e = api.explain(
+            task,
+            planner,
+            max_steps,
+            tuple(no_virtual or ()),
+            timeout,
+            call_timeout,
+            progress=lambda m: err.print(escape(m)),
+        )
+    except Va2pddlError as exc:
+        _fail(exc)
+    if fmt is ReportFormat.json:
+        text = report.as_json(e)
+    elif fmt is ReportFormat.markdown:
+        text = report.as_markdown(e)
+    else:
+        text = report.as_text(e)
+    if output is not None:
+        try:
+            write_atomically(
+                output, Text.from_markup(text).plain if fmt is ReportFormat.text else text
+            )
+        except Va2pddlError as exc:
+            _fail(exc)
+        out.print(str(output))
+    elif fmt is ReportFormat.text:
+        out.print(text)
+    else:
+        print(text)
+    if e.status != "unexplained":
+        raise typer.Exit(int(ExitCode.OK))
+    code = ExitCode.LIMIT if e.limited else ExitCode.PLANNER_ERROR if e.failed else ExitCode.NO_PLAN
     raise typer.Exit(int(code))
 
 

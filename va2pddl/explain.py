@@ -12,8 +12,14 @@ from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import Call, Goal, Run, show_goal
 from .virtual import VirtualSet, ground_effect
 
-STATUSES = ("solved", "lack_of_action", "layout", "lack_of_action_and_layout", "static_unmet",
-            "unexplained")
+STATUSES = (
+    "solved",
+    "lack_of_action",
+    "layout",
+    "lack_of_action_and_layout",
+    "static_unmet",
+    "unexplained",
+)
 
 
 @dataclass(frozen=True)
@@ -46,6 +52,7 @@ class Explanation:
 
     def to_dict(self) -> dict:
         """The JSON report: exactly the documented keys."""
+
         def steps(ss):
             return [{"action": s.action, "args": list(s.args), "kind": s.kind} for s in ss]
 
@@ -68,15 +75,24 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
     virtual = {a.name: a for a in vset.all}
     plan = None
     if run.plan is not None:
-        plan = tuple(PlanStep(s.action, s.args, virtual[s.action].kind if s.action in virtual
-                              else NORMAL) for s in run.plan)
+        plan = tuple(
+            PlanStep(s.action, s.args, virtual[s.action].kind if s.action in virtual else NORMAL)
+            for s in run.plan
+        )
     unmet = tuple(dict.fromkeys(str(a) for f in run.findings for a in f.unmet))
     costs = {a.name: a.cost for a in task.domain.actions + vset.all}
     lines = _text(run, plan or (), virtual, costs)
     return Explanation(
-        run.verdict, run.stage, run.planner, plan, tuple(show_goal(g) for g in run.goal_list),
-        None if run.ring is None else tuple(show_goal(g) for g in run.ring), unmet,
-        run.calls, "\n".join(lines), run.limited,
+        run.verdict,
+        run.stage,
+        run.planner,
+        plan,
+        tuple(show_goal(g) for g in run.goal_list),
+        None if run.ring is None else tuple(show_goal(g) for g in run.ring),
+        unmet,
+        run.calls,
+        "\n".join(lines),
+        run.limited,
         run.verdict == "unexplained" and not run.limited and "error" in run.reason,
     )
 
@@ -96,14 +112,19 @@ def _text(run: Run, plan, virtual, costs) -> list[str]:
     lines: list[str] = []
     full = [s for s in plan if s.kind == FULL]
     if full:
-        lines.append("lack of action:" if run.verdict == "lack_of_action"
-                     else "lack of action and a layout problem:")
+        lines.append(
+            "lack of action:"
+            if run.verdict == "lack_of_action"
+            else "lack of action and a layout problem:"
+        )
         for s in full:
             lit = ground_effect(virtual[s.action], s.args)
             truth = "false" if isinstance(lit, Not) else "true"
             atom = lit.atom if isinstance(lit, Not) else lit
-            lines.append(f"  no action can make {spaced(atom)} {truth}: "
-                         f"the domain lacks it or the robot cannot do it")
+            lines.append(
+                f"  no action can make {spaced(atom)} {truth}: "
+                f"the domain lacks it or the robot cannot do it"
+            )
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
     if run.verdict == "static_unmet":
@@ -114,8 +135,10 @@ def _text(run: Run, plan, virtual, costs) -> list[str]:
         lines.append(f"goal list: {spaced(chain)}")
     semi = [s for s in plan if s.kind == SEMI]
     if semi:
-        lines.append("semi virtual steps (an action exists, but the world stops it): "
-                     + ", ".join(str(s) for s in semi))
+        lines.append(
+            "semi virtual steps (an action exists, but the world stops it): "
+            + ", ".join(str(s) for s in semi)
+        )
     return lines
 
 
@@ -126,14 +149,20 @@ def _static(run: Run) -> list[str]:
         atoms = " and ".join(spaced(a) for a in f.unmet) or "its static preconditions"
         verb = "does" if len(f.unmet) == 1 else "do"
         if f.virtual:
-            lines.append(f"(not even the virtual action {spaced(f.achiever)} can make "
-                         f"{spaced(f.needed)}: {atoms} {verb} not hold)")
+            lines.append(
+                f"(not even the virtual action {spaced(f.achiever)} can make "
+                f"{spaced(f.needed)}: {atoms} {verb} not hold)"
+            )
         elif f.needed_by is not None:
-            lines.append(f"the robot cannot {spaced(f.achiever)} because {atoms} {verb} not "
-                         f"hold, but it needs {spaced(f.needed)} to {spaced(f.needed_by)}")
+            lines.append(
+                f"the robot cannot {spaced(f.achiever)} because {atoms} {verb} not "
+                f"hold, but it needs {spaced(f.needed)} to {spaced(f.needed_by)}"
+            )
         else:
-            lines.append(f"the robot cannot {spaced(f.achiever)} to make {spaced(f.needed)} "
-                         f"because {atoms} {verb} not hold")
+            lines.append(
+                f"the robot cannot {spaced(f.achiever)} to make {spaced(f.needed)} "
+                f"because {atoms} {verb} not hold"
+            )
     return lines
 
 
@@ -144,7 +173,9 @@ def _layout(run: Run) -> list[str]:
         return ["layout problem, a ring of needs:", f"  {needs} needs {ring[0]} again"]
     if run.reached_alone is not None:
         g: Goal = run.reached_alone
-        return ["layout problem:",
-                f"  {spaced(show_goal(g))} can be reached on its own, but not where the "
-                f"plan one level up needs it"]
+        return [
+            "layout problem:",
+            f"  {spaced(show_goal(g))} can be reached on its own, but not where the "
+            f"plan one level up needs it",
+        ]
     return ["layout problem"]

@@ -149,7 +149,7 @@ class Orchestrator:
             step, action = semi
             new_goal: Goal = (ground_effect(action, step.args),)
             if new_goal in goals:
-                ring = tuple(goals[goals.index(new_goal):])
+                ring = tuple(goals[goals.index(new_goal) :])
                 return self._verdict("layout", 2, plan=outcome.plan, ring=ring)
             goals.append(new_goal)
         return self._verdict("unexplained", 2, reason=f"the goal list grew past {MAX_GOALS}")
@@ -159,8 +159,7 @@ class Orchestrator:
         goal = self._goals[-1] if self._goals else ()
         task = self._last_task or self.task
         actions = self._last_actions or self._actions(stage)
-        self.progress(f"  checking the static preconditions of the achievers of "
-                      f"{show_goal(goal)}")
+        self.progress(f"  checking the static preconditions of the achievers of {show_goal(goal)}")
         findings = tuple(check(task, actions, goal))
         if findings:
             return self._verdict("static_unmet", 3, findings=findings)
@@ -178,22 +177,26 @@ class Orchestrator:
         p = self.task.problem
         task = Task(self.task.domain, Problem(p.objects, p.init, goal))
         normal = self.task.domain.actions
-        task, virtual = disable(task, actions[len(normal):], goal)
+        task, virtual = disable(task, actions[len(normal) :], goal)
         return task, normal + virtual
 
     def _call(self, stage: Stage, goal: Goal, actions: tuple[Action, ...], task: Task) -> Outcome:
         limit = self._remaining()
         shown = show_goal(goal)
         if limit is not None and limit <= 0:
-            outcome = Outcome("timeout", self.planner.name, reason="the total time limit was "
-                              "reached")
+            outcome = Outcome(
+                "timeout", self.planner.name, reason="the total time limit was reached"
+            )
         else:
-            self.progress(f"  planning for {shown} with {self.planner.name} "
-                          f"({len(actions)} action schemas)")
+            self.progress(
+                f"  planning for {shown} with {self.planner.name} ({len(actions)} action schemas)"
+            )
             outcome = solve(to_up(task, actions), self.planner, limit)
         self.calls.append(Call(stage.number, shown, outcome.status, round(outcome.seconds, 3)))
-        self.progress(f"  -> {outcome.status} in {outcome.seconds:.2f} s"
-                      + (f" ({outcome.reason})" if outcome.reason else ""))
+        self.progress(
+            f"  -> {outcome.status} in {outcome.seconds:.2f} s"
+            + (f" ({outcome.reason})" if outcome.reason else "")
+        )
         if outcome.plan is not None:
             self._last_plan = outcome.plan
         return outcome
@@ -207,11 +210,21 @@ class Orchestrator:
     def _stopped(self, stage: Stage, outcome: Outcome) -> Run:
         """A timeout, an incomplete search or an error: reported as such, never explained."""
         limited = outcome.status in ("timeout", "unknown")
-        return self._verdict("unexplained", stage.number, limited=limited,
-                             reason=f"stage {stage.number} stopped: {outcome.status}"
-                             + (f" ({outcome.reason})" if outcome.reason else ""))
+        return self._verdict(
+            "unexplained",
+            stage.number,
+            limited=limited,
+            reason=f"stage {stage.number} stopped: {outcome.status}"
+            + (f" ({outcome.reason})" if outcome.reason else ""),
+        )
 
     def _verdict(self, verdict: str, stage: int, **kw) -> Run:
         kw.setdefault("plan", self._last_plan if verdict != "solved" else None)
-        return Run(verdict, stage, self.planner.name, goal_list=tuple(self._goals),
-                   calls=tuple(self.calls), **kw)
+        return Run(
+            verdict,
+            stage,
+            self.planner.name,
+            goal_list=tuple(self._goals),
+            calls=tuple(self.calls),
+            **kw,
+        )

@@ -41,8 +41,12 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
     facts: dict[str, set[tuple[str, ...]]] = defaultdict(set)
     for f in task.problem.init:
         facts[f.pred].add(tuple(str(a) for a in f.args))
-    ctx = _Context(statics, facts, actions, frozenset(
-        (f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init))
+    ctx = _Context(
+        statics,
+        facts,
+        actions,
+        frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init),
+    )
     open_goals = [g for g in goal if not ctx.holds(g, {})]
     # The goal-related actions first.
     first: list[Finding] = []
@@ -67,19 +71,22 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
                 if ctx.holds(pre, theta):
                     blocked = []
                     break
-                achievers = [(b, t) for b, t in ctx.achievers(pre, theta)
-                             if not ctx.switched_off(b, t)]
+                achievers = [
+                    (b, t) for b, t in ctx.achievers(pre, theta) if not ctx.switched_off(b, t)
+                ]
                 if any(next(ctx.groundings(b, t), None) is not None for b, t in achievers):
                     blocked = []
                     break
                 needed = _lit(pre, theta)
-                blocked += [replace(ctx.finding(b, t, pre, _show(a, theta)), needed=needed)
-                            for b, t in achievers]
+                blocked += [
+                    replace(ctx.finding(b, t, pre, _show(a, theta)), needed=needed)
+                    for b, t in achievers
+                ]
             second += blocked
     # One finding an achiever and need: other groundings of the same action say the same.
     unique: dict[tuple, Finding] = {}
-    for f in first + second:
-        unique.setdefault((f.unmet, f.achiever, f.needed), f)
+    for finding in first + second:
+        unique.setdefault((finding.unmet, finding.achiever, finding.needed), finding)
     return list(unique.values())
 
 
@@ -104,7 +111,7 @@ class _Context:
                 if e_atom.pred != atom.pred or positive == isinstance(lit, Not):
                     continue
                 binding: Binding = {}
-                if all(_unify(t, w, binding) for t, w in zip(e_atom.args, want)):
+                if all(_unify(t, w, binding) for t, w in zip(e_atom.args, want, strict=True)):
                     yield a, binding
 
     def groundings(self, a: Action, theta: Binding) -> Iterator[Binding]:
@@ -112,8 +119,9 @@ class _Context:
         count = 0
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [lit for lit in case if isinstance(lit, Atom) and lit.pred in self.statics]
-            negated = [lit.atom for lit in case
-                       if isinstance(lit, Not) and lit.atom.pred in self.statics]
+            negated = [
+                lit.atom for lit in case if isinstance(lit, Not) and lit.atom.pred in self.statics
+            ]
             for b in self._join(atoms, dict(theta)):
                 if any(self._is_fact(x, b) for x in negated):
                     continue  # e.g. a grounding switched off by va_disabled_*
@@ -125,7 +133,8 @@ class _Context:
     def switched_off(self, a: Action, theta: Binding) -> bool:
         """True when theta grounds `a` where a `va_disabled_*` fact switches it off."""
         return any(
-            isinstance(x, Not) and x.atom.pred.startswith(DISABLED_PREFIX)
+            isinstance(x, Not)
+            and x.atom.pred.startswith(DISABLED_PREFIX)
             and self._is_fact(x.atom, theta)
             for x in conjuncts(a.precondition)
         )
@@ -141,7 +150,7 @@ class _Context:
         first, rest = atoms[0], atoms[1:]
         for row in self.facts.get(first.pred, ()):
             b = dict(theta)
-            if all(_unify(t, v, b) for t, v in zip(first.args, row)):
+            if all(_unify(t, v, b) for t, v in zip(first.args, row, strict=True)):
                 yield from self._join(rest, b)
 
     def finding(self, a: Action, theta: Binding, lit: Atom | Not, needed_by: str | None):
@@ -152,8 +161,7 @@ class _Context:
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             alone = [x for x in atoms if next(self._join([x], dict(theta)), None) is None]
             unmet += [_fill(x, theta) for x in (alone or atoms) if _fill(x, theta) not in unmet]
-        return Finding(tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by,
-                       a.kind != NORMAL)
+        return Finding(tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by, a.kind != NORMAL)
 
 
 def _precondition_with_conditions(a: Action):
@@ -190,8 +198,12 @@ def _unify(t, value: str | None, binding: Binding) -> bool:
 
 
 def _fill(atom: Atom, theta: Binding) -> Atom:
-    return Atom(atom.pred, tuple(Const(theta[t.name]) if isinstance(t, Var) and t.name in theta
-                                 else t for t in atom.args))
+    return Atom(
+        atom.pred,
+        tuple(
+            Const(theta[t.name]) if isinstance(t, Var) and t.name in theta else t for t in atom.args
+        ),
+    )
 
 
 def _show(a: Action, theta: Binding) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var
+from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When
 from .errors import Va2pddlError
 from .model import FULL, NORMAL, SEMI, Action, Domain, Predicate, Problem, Task
 
@@ -49,9 +49,7 @@ class VirtualSet:
         return NORMAL
 
 
-def virtual_actions(
-    domain: Domain, max_steps: int, exclude: Iterable[str] = ()
-) -> VirtualSet:
+def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ()) -> VirtualSet:
     """Algorithm 1: two virtual actions a dynamic predicate, semi where some action has the
     literal (with its polarity, conditional effects included) among its effects, else full.
 
@@ -66,8 +64,9 @@ def virtual_actions(
         )
     if max_steps < 1:
         raise Va2pddlError(f"--max-steps must be at least 1, got {max_steps}")
-    produced = {(atom.pred, positive) for a in domain.actions for atom, positive in
-                a.literal_effects()}
+    produced = {
+        (atom.pred, positive) for a in domain.actions for atom, positive in a.literal_effects()
+    }
     c = max((a.cost for a in domain.actions), default=1) or 1
     costs = {SEMI: c * max_steps, FULL: c * max_steps * max_steps}
     names = {a.name.lower() for a in domain.actions}
@@ -82,8 +81,9 @@ def virtual_actions(
             if action.name.lower() in names:
                 raise Va2pddlError(
                     f"action {action.name} is also the name of a virtual action; rename it",
-                    domain.actions[[a.name.lower() for a in domain.actions].index(
-                        action.name.lower())].span,
+                    domain.actions[
+                        [a.name.lower() for a in domain.actions].index(action.name.lower())
+                    ].span,
                 )
             (semi if kind == SEMI else full).append(action)
     return VirtualSet(tuple(full), tuple(semi), c, max_steps)
@@ -102,16 +102,19 @@ def _virtual(p: Predicate, positive: bool, kind: str, cost: int) -> Action:
 def effect_literal(action: Action) -> Atom | Not:
     """The one effect of a virtual action, as a goal literal."""
     (e,) = action.effects
+    if isinstance(e, When):
+        raise TypeError(f"{action.name} is no virtual action")
     return e.atom if isinstance(e, Add) else Not(e.atom)
 
 
 def ground_effect(action: Action, args: tuple[str, ...]) -> Atom | Not:
     """The effect of a ground virtual step, as a ground goal literal."""
-    binding = dict(zip(action.params, args))
+    binding = dict(zip(action.params, args, strict=True))
     lit = effect_literal(action)
     atom = lit.atom if isinstance(lit, Not) else lit
-    ground = Atom(atom.pred, tuple(Const(binding[str(t)]) if isinstance(t, Var) else t
-                                   for t in atom.args))
+    ground = Atom(
+        atom.pred, tuple(Const(binding[str(t)]) if isinstance(t, Var) else t for t in atom.args)
+    )
     return Not(ground) if isinstance(lit, Not) else ground
 
 
@@ -126,8 +129,7 @@ def disable(
     negative preconditions, which every planner here supports, and no equality.
     """
     assert task.problem is not None
-    by_effect = {(_pred(effect_literal(v)), isinstance(effect_literal(v), Not)): v
-                 for v in virtual}
+    by_effect = {(_pred(effect_literal(v)), isinstance(effect_literal(v), Not)): v for v in virtual}
     facts: dict[str, list[Atom]] = {}
     for lit in literals:
         v = by_effect.get((_pred(lit), isinstance(lit, Not)))
@@ -146,8 +148,9 @@ def disable(
                 raise Va2pddlError(f"predicate {name} is reserved by va2pddl; rename it")
             preds.append(Predicate(name, len(v.params), True, v.params))
             guard = Not(Atom(name, tuple(Var(p) for p in v.params)))
-            v = Action(v.name, v.params, And((v.precondition, guard)), v.effects, v.cost,
-                       v.kind, v.span)
+            v = Action(
+                v.name, v.params, And((v.precondition, guard)), v.effects, v.cost, v.kind, v.span
+            )
         actions.append(v)
     extra = tuple(f for fs in facts.values() for f in fs)
     problem = Problem(task.problem.objects, task.problem.init + extra, task.problem.goal)
@@ -157,4 +160,3 @@ def disable(
 
 def _pred(lit: Atom | Not) -> str:
     return (lit.atom if isinstance(lit, Not) else lit).pred
-

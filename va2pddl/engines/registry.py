@@ -62,7 +62,10 @@ PLANNERS: dict[str, Planner] = {
             note="Fast Downward A* with h^max: optimal, and plans conditional effects",
         ),
         Planner(
-            "enhsp-opt", "enhsp-opt", optimal=True, confirm_with="fd-hmax",
+            "enhsp-opt",
+            "enhsp-opt",
+            optimal=True,
+            confirm_with="fd-hmax",
             note="ENHSP A* with h^rmax (Java); a proof of no plan is confirmed by fd-hmax",
         ),
         Planner(

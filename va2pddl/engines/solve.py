@@ -103,9 +103,14 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     seconds = outcome.seconds + check.seconds
     if check.status == "unsolvable":
         return replace(outcome, seconds=seconds)
-    return replace(check, planner=p.name, optimal=False, seconds=seconds,
-                   reason=f"{p.name} answered unsolvable, but {p.confirm_with} answered "
-                   f"{check.status}" + (f" ({check.reason})" if check.reason else ""))
+    return replace(
+        check,
+        planner=p.name,
+        optimal=False,
+        seconds=seconds,
+        reason=f"{p.name} answered unsolvable, but {p.confirm_with} answered "
+        f"{check.status}" + (f" ({check.reason})" if check.reason else ""),
+    )
 
 
 def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:

@@ -25,22 +25,26 @@ def write_pddl(problem: Problem, out_dir: str | Path, with_problem: bool = True)
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise Va2pddlError(f"{out}: exists and is not a directory")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        written = []
-        for name, text in (("domain.pddl", domain), ("problem.pddl", prob)):
-            if text is None:
-                continue
-            target = out / name
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=out)
-            try:
-                with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                    fh.write(text)
-                os.replace(tmp, target)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
-            written.append(target)
-    except OSError as e:
-        raise Va2pddlError(f"{out}: cannot write: {e.strerror}") from None
+    written = []
+    for name, text in (("domain.pddl", domain), ("problem.pddl", prob)):
+        if text is not None:
+            written.append(write_atomically(out / name, text))
     return written
+
+
+def write_atomically(target: str | Path, text: str) -> Path:
+    """Write text to a temporary file beside target, then rename it into place."""
+    target = Path(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(tmp, target)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError as e:
+        raise Va2pddlError(f"{target}: cannot write: {e.strerror}") from None
+    return target

@@ -1,0 +1,132 @@
+"""Acceptance: the paper's case studies explained by the real planners, both of them."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+import pytest
+
+from va2pddl import api
+from va2pddl.cli import app
+
+from .conftest import load, template
+
+PLANNERS = ["fast-downward-opt", "enhsp-opt"]
+
+
+def _explain(name, planner, **kw):
+    return api.explain(load(name), planner, **kw)
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_case1_lack_of_action_gives_the_papers_four_step_plan(planner):
+    e = _explain("rooms-case1", planner)
+    assert (e.status, e.stage) == ("lack_of_action", 1)
+    steps = [str(s).replace(" ", "") for s in e.plan]
+    assert Counter(steps) == Counter(
+        [
+            "moveTo(room1,room0,door01)",
+            "full_e_doorStatus(door12,opened)",
+            "moveTo(room2,room1,door12)",
+            "moveTo(room5,room2,door25)",
+        ]
+    )
+    assert steps.index("full_e_doorStatus(door12,opened)") < steps.index(
+        "moveTo(room2,room1,door12)"
+    )
+    assert [(s.action, s.args, s.kind) for s in e.virtual_steps] == [
+        ("full_e_doorStatus", ("door12", "opened"), "full")
+    ]
+    assert (
+        "no action can make doorStatus(door12, opened) true: the domain lacks it or the "
+        "robot cannot do it"
+    ) in e.text
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_case2_ring_between_room5_and_room4(planner):
+    e = _explain("rooms-case2", planner)
+    assert (e.status, e.stage) == ("layout", 2)
+    assert e.ring == ("robAt(room5)", "robAt(room4)")
+    assert "robAt(room5) needs robAt(room4), which needs robAt(room5) again" in e.text
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_case2_without_robat_virtual_actions_key34_is_out_of_reach(planner):
+    e = _explain("rooms-case2", planner, no_virtual=("robAt",))
+    assert (e.status, e.stage) == ("layout", 2)
+    assert e.goal_list[:3] == ("robAt(room5)", "doorStatus(door34,opened)", "isHeld(key34,hand1)")
+    assert e.ring is not None and e.ring[0] == "isHeld(key34,hand1)"
+    assert e.ring == ("isHeld(key34,hand1)", "isPlaced(key34,table0)")
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_case3_static_precondition_is_card_key14(planner):
+    e = _explain("rooms-case3", planner)
+    assert (e.status, e.stage) == ("static_unmet", 3)
+    assert e.static_unmet == ("isCard(key14)",)
+    assert e.goal_list == ("robAt(room5)", "doorStatus(door14,opened)")
+    assert (
+        "the robot cannot pickup(key14, G, L, R) because isCard(key14) does not hold, "
+        "but it needs isHeld(key14, G) to openDoor(door14"
+    ) in e.text
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_solvable_task_is_solved_at_stage_0_with_no_virtual_step(planner):
+    e = _explain("rooms-solvable", planner)
+    assert (e.status, e.stage) == ("solved", 0)
+    assert e.virtual_steps == () and len(e.plan) == 5 and len(e.calls) == 1
+
+
+def test_the_explanations_are_the_same_under_both_planners():
+    for name, kw in [
+        ("rooms-case1", {}),
+        ("rooms-case2", {}),
+        ("rooms-case2", {"no_virtual": ("robAt",)}),
+        ("rooms-case3", {}),
+    ]:
+        a, b = (_explain(name, p, **kw) for p in PLANNERS)
+        assert (a.status, a.stage, a.goal_list, a.ring, a.static_unmet) == (
+            b.status,
+            b.stage,
+            b.goal_list,
+            b.ring,
+            b.static_unmet,
+        )
+        assert Counter(s.kind for s in a.virtual_steps) == Counter(s.kind for s in b.virtual_steps)
+
+
+def test_explain_json_has_exactly_the_documented_keys(runner):
+    d, p = template("rooms-case1")
+    result = runner.invoke(app, ["explain", str(d), str(p), "--format", "json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) == {
+        "status",
+        "stage",
+        "planner",
+        "plan",
+        "virtual_steps",
+        "goal_list",
+        "ring",
+        "static_unmet",
+        "calls",
+        "text",
+    }
+    assert [c["stage"] for c in data["calls"]] == [0, 1]
+    assert set(data["calls"][0]) == {"stage", "goal", "status", "seconds"}
+    assert data["virtual_steps"] == [
+        {"action": "full_e_doorStatus", "args": ["door12", "opened"], "kind": "full"}
+    ]
+
+
+def test_explain_progress_goes_to_stderr_and_markdown_to_a_file(tmp_path, runner):
+    d, p = template("rooms-case2")
+    report = tmp_path / "report.md"
+    result = runner.invoke(app, ["explain", str(d), str(p), "-f", "markdown", "-o", str(report)])
+    assert result.exit_code == 0, result.output
+    assert "stage 0 (normal actions)" in result.stderr and "stage 0" not in result.stdout
+    text = report.read_text()
+    assert text.startswith("## va2pddl: layout problem") and "Ring:" in text

@@ -1,0 +1,118 @@
+"""Virtual actions (Algorithm 1): kinds, names, preconditions, costs and the counts of the paper."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from va2pddl import api
+from va2pddl.cli import app
+from va2pddl.dsl import parse
+from va2pddl.errors import Va2pddlError
+from va2pddl.model import FULL, SEMI, build
+from va2pddl.virtual import default_max_steps, virtual_actions
+
+from .conftest import load, template
+
+
+def test_full_domain_has_the_papers_ten_semi_virtual_actions():
+    vset = api.virtual(load("rooms-case2"))
+    assert len(vset.semi) == 10 and not vset.full
+    assert {a.name for a in vset.semi} == {
+        f"semi_{p}_{s}"
+        for p in "ed"
+        for s in ("doorStatus", "handStatus", "isPlaced", "isHeld", "robAt")
+    }
+
+
+def test_without_open_door_the_door_status_actions_are_full():
+    vset = api.virtual(load("rooms-case1"))
+    assert sorted(a.name for a in vset.full) == ["full_d_doorStatus", "full_e_doorStatus"]
+    assert len(vset.semi) == 8
+
+
+def test_preconditions_effects_and_costs_follow_table_4():
+    vset = virtual_actions(load("rooms-case1").domain, max_steps=50)
+    e = next(a for a in vset.full if a.name == "full_e_doorStatus")
+    d = next(a for a in vset.full if a.name == "full_d_doorStatus")
+    assert str(e.precondition) == "(door(A) & doorStatusValue(B)) & not doorStatus(A,B)"
+    assert str(e.effects[0]) == "doorStatus(A,B)" and str(d.effects[0]) == "-doorStatus(A,B)"
+    assert str(d.precondition) == "(door(A) & doorStatusValue(B)) & doorStatus(A,B)"
+    assert e.cost == 1 * 50 * 50 and vset.semi[0].cost == 1 * 50
+    assert e.kind == FULL and vset.semi[0].kind == SEMI
+
+
+def test_c_is_the_largest_normal_cost():
+    vset = virtual_actions(load("greet").domain, max_steps=10)  # wave costs 2
+    assert vset.c == 2 and {a.cost for a in vset.semi} == {20}
+
+
+def test_a_conditional_effect_makes_its_literal_semi():
+    vset = api.virtual(load("greet"))
+    kinds = {a.name: a.kind for a in vset.all}
+    assert kinds["semi_e_greeted"] == SEMI  # only wave's conditional effect yields it
+    assert kinds["full_d_greeted"] == FULL
+    assert kinds["semi_d_isNear"] == SEMI  # moveTo's (¬isNear(L1) ← isNear(L1))
+
+
+def test_novirtual_in_the_file_and_no_virtual_on_the_command_line_agree():
+    from_file = api.virtual(load("rooms-case3"))
+    d, p = template("rooms-case3")
+    text = d.read_text().replace("novirtual robAt", "robAt")
+    flag = virtual_actions(build(parse(text, "x.va")).domain, 100, ("robAt",))
+    assert [a.name for a in from_file.all] == [a.name for a in flag.all]
+    assert not any("robAt" in a.name for a in flag.all) and len(flag.semi) == 8
+
+
+def test_no_virtual_of_an_unknown_predicate_is_an_error():
+    with pytest.raises(Va2pddlError, match="not a dynamic predicate"):
+        api.virtual(load("rooms-case2"), no_virtual=("room",))
+
+
+def test_default_n_exceeds_the_normal_plan_of_a_252_room_corridor():
+    """A 252-room corridor needs more than 1000 normal steps (4 objects a room)."""
+    assert default_max_steps(4 * 252) > 1000
+    assert default_max_steps(3) == 100
+
+
+def test_virtual_json_lists_the_documented_keys(runner):
+    d, _ = template("rooms-case1")
+    result = runner.invoke(app, ["virtual", str(d), "--format", "json", "--max-steps", "10"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)
+    assert set(rows[0]) == {
+        "name",
+        "kind",
+        "polarity",
+        "predicate",
+        "parameters",
+        "precondition",
+        "effect",
+        "cost",
+    }
+    full = [r for r in rows if r["kind"] == "full"]
+    assert [(r["name"], r["polarity"], r["predicate"], r["cost"]) for r in full] == [
+        ("full_e_doorStatus", "e", "doorStatus", 100),
+        ("full_d_doorStatus", "d", "doorStatus", 100),
+    ]
+
+
+@pytest.mark.parametrize(
+    "kinds, expect",
+    [
+        ("none", set()),
+        ("full", {"full_e_doorstatus"}),
+        ("semi", {"semi_e_robat"}),
+        ("all", {"full_e_doorstatus", "semi_e_robat"}),
+    ],
+)
+def test_compile_writes_the_virtual_actions_asked_for(kinds, expect, tmp_path, runner):
+    d, p = template("rooms-case1")
+    result = runner.invoke(
+        app, ["compile", str(d), str(p), "-o", str(tmp_path), "--virtual", kinds]
+    )
+    assert result.exit_code == 0, result.output
+    domain = (tmp_path / "domain.pddl").read_text()
+    for name in ("full_e_doorstatus", "semi_e_robat"):
+        assert (f"(:action {name}" in domain) == (name in expect)

@@ -1,0 +1,73 @@
+"""Render an Explanation as text (rich markup, plain when piped), JSON or Markdown."""
+
+from __future__ import annotations
+
+import json
+
+from rich.markup import escape
+
+from .explain import Explanation, PlanStep
+from .model import NORMAL
+
+_TITLES = {
+    "solved": "solved",
+    "lack_of_action": "lack of action",
+    "layout": "layout problem",
+    "lack_of_action_and_layout": "lack of action and layout problem",
+    "static_unmet": "static precondition unmet",
+    "unexplained": "unexplained",
+}
+
+
+def as_json(e: Explanation) -> str:
+    return json.dumps(e.to_dict(), indent=2)
+
+
+def _mark(s: PlanStep) -> str:
+    return "" if s.kind == NORMAL else f"   <- {s.kind} virtual"
+
+
+def as_text(e: Explanation) -> str:
+    """Rich markup: the CLI's console styles it in a terminal and prints it plain in a pipe."""
+    lines = [f"[bold]{_TITLES[e.status]}[/] (stage {e.stage}, planner {escape(e.planner)})"]
+    lines += [escape(line) for line in e.text.splitlines()]
+    if e.plan:
+        lines.append("plan:")
+        for i, s in enumerate(e.plan, 1):
+            step = f"{i:4}. {escape(str(s))}"
+            lines.append(step if s.kind == NORMAL else f"[yellow]{step}{_mark(s)}[/]")
+    lines.append(
+        f"planner calls: {len(e.calls)}, {sum(c.seconds for c in e.calls):.2f} s in the planner"
+    )
+    return "\n".join(lines)
+
+
+def as_markdown(e: Explanation) -> str:
+    """A report a user can paste into an issue."""
+    out = [
+        f"## va2pddl: {_TITLES[e.status]}",
+        "",
+        f"Stage {e.stage}, planner `{e.planner}`.",
+        "",
+        "```",
+        e.text,
+        "```",
+    ]
+    if e.plan:
+        out += ["", "### Plan", "", "| # | step | kind |", "| ---: | --- | --- |"]
+        out += [f"| {i} | `{s}` | {s.kind} |" for i, s in enumerate(e.plan, 1)]
+    if e.goal_list:
+        out += ["", "### Goal list", ""] + [f"{i}. `{g}`" for i, g in enumerate(e.goal_list, 1)]
+    if e.ring:
+        out += ["", "Ring: " + " → ".join(f"`{g}`" for g in (*e.ring, e.ring[0]))]
+    if e.static_unmet:
+        out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
+    out += [
+        "",
+        "### Planner calls",
+        "",
+        "| stage | goal | status | seconds |",
+        "| ---: | --- | --- | ---: |",
+    ]
+    out += [f"| {c.stage} | `{c.goal}` | {c.status} | {c.seconds:.2f} |" for c in e.calls]
+    return "\n".join(out) + "\n"
