@@ -92,3 +92,24 @@ def test_unknown_planner_lists_the_ones_on_offer():
 )
 def test_a_status_is_not_believed_on_its_face(up_status, log, expected):
     assert _status(up_status, False, log)[0] == expected
+
+
+def test_an_enhsp_proof_is_confirmed_and_a_disagreement_wins(monkeypatch):
+    """Unit test with scripted calls: ENHSP's "unsolvable" (its heuristic can overflow on
+    long plans) is checked by fd-hmax; when fd-hmax finds a plan, that answer is returned."""
+    import importlib
+
+    from va2pddl.engines import Outcome, Step
+
+    solve_module = importlib.import_module("va2pddl.engines.solve")
+
+    answers = {
+        "enhsp-opt": Outcome("unsolvable", "enhsp-opt", seconds=1.0),
+        "fd-hmax": Outcome("solved", "fd-hmax", (Step("a", ()),), True, 2.0),
+    }
+    monkeypatch.setattr(solve_module, "_solve_once", lambda _prob, p, _t: answers[p.name])
+    outcome = solve_module.solve(None, PLANNERS["enhsp-opt"], 10)
+    assert outcome.status == "solved" and outcome.seconds == 3.0
+    assert "enhsp-opt answered unsolvable, but fd-hmax answered solved" in outcome.reason
+    answers["fd-hmax"] = Outcome("unsolvable", "fd-hmax", seconds=2.0)
+    assert solve_module.solve(None, PLANNERS["enhsp-opt"], 10).status == "unsolvable"
