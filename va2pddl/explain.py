@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 from .dsl.syntax import Atom, Not
+from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import Call, Goal, Run, show_goal
 from .virtual import VirtualSet, ground_effect
@@ -23,13 +24,10 @@ STATUSES = (
 
 
 @dataclass(frozen=True)
-class PlanStep:
-    action: str
-    args: tuple[str, ...]
-    kind: str  # normal, semi or full
+class PlanStep(Step):
+    """A plan step marked with the kind of its action: normal, semi or full."""
 
-    def __str__(self) -> str:
-        return f"{self.action}({', '.join(self.args)})"
+    kind: str = NORMAL
 
 
 @dataclass(frozen=True)
