@@ -91,9 +91,11 @@ MaxStepsOpt = Annotated[
 
 
 def _fail(e: Va2pddlError) -> None:
-    err.print(
-        f"[bold red]error:[/] {e}", markup=True, highlight=False
-    ) if err.is_terminal else print(f"error: {e}", file=sys.stderr)
+    """Print a user mistake as one line (red in a terminal) and exit with its code."""
+    if err.is_terminal:
+        err.print(f"[bold red]error:[/] {escape(str(e))}")
+    else:
+        print(f"error: {e}", file=sys.stderr)
     raise typer.Exit(int(e.exit_code))
 
 
