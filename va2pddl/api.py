@@ -30,9 +30,21 @@ def task_name(domain: str | Path, problem: str | Path | None = None) -> str:
     return f"{path.parent.name}_{path.stem}"
 
 
-def compile_pddl(task: Task, out_dir: str | Path, name: str = "task") -> list[Path]:
-    """Write the task as PDDL with action costs: domain.pddl, and problem.pddl if any."""
-    return write_pddl(to_up(task, name=name), out_dir, with_problem=task.problem is not None)
+def compile_pddl(
+    task: Task,
+    out_dir: str | Path,
+    name: str = "task",
+    vset: VirtualSet | None = None,
+    kinds: tuple[str, ...] = (),
+) -> list[Path]:
+    """Write the task as PDDL with action costs: domain.pddl, and problem.pddl if any,
+    with the virtual actions of `vset` of the given kinds added."""
+    extra = tuple(a for a in vset.all if a.kind in kinds) if vset is not None else ()
+    return write_pddl(
+        to_up(task, task.domain.actions + extra, name=name),
+        out_dir,
+        with_problem=task.problem is not None,
+    )
 
 
 @dataclass(frozen=True)
@@ -65,16 +77,6 @@ def virtual(
     """The virtual actions of the task's domain (Algorithm 1) with the paper's costs."""
     n = max_steps if max_steps is not None else default_max_steps(len(task.objects))
     return virtual_actions(task.domain, n, no_virtual)
-
-
-def compile_with_virtual(
-    task: Task, out_dir: str | Path, kinds: tuple[str, ...], vset: VirtualSet, name: str = "task"
-) -> list[Path]:
-    """Write the PDDL with the virtual actions of the given kinds added."""
-    actions = task.domain.actions + tuple(a for a in vset.all if a.kind in kinds)
-    return write_pddl(
-        to_up(task, actions, name=name), out_dir, with_problem=task.problem is not None
-    )
 
 
 def explain(

@@ -117,7 +117,7 @@ def compile_cmd(
         task = api.load(domain, problem)
         name = api.task_name(domain, problem)
         vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
-        written = api.compile_with_virtual(task, output, _KINDS[virtual.value], vset, name)
+        written = api.compile_pddl(task, output, name, vset, _KINDS[virtual.value])
     except Va2pddlError as e:
         _fail(e)
     for path in written:

@@ -70,7 +70,7 @@ class Explanation:
 
 def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
     """Map a Run to the report, with a short text for a person."""
-    virtual = {a.name: a for a in vset.all}
+    virtual = vset.by_name
     plan = None
     if run.plan is not None:
         plan = tuple(

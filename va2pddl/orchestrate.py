@@ -127,7 +127,7 @@ class Orchestrator:
         assert self.task.problem is not None
         goals: list[Goal] = [self.task.problem.goal]
         self._goals = goals
-        kinds = {a.name: a for a in self.virtual.all}
+        kinds = self.virtual.by_name
         while len(goals) <= MAX_GOALS:
             g = goals[-1]
             task, actions = self._disabled(g, self._actions(stage))

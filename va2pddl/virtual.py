@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from functools import cached_property
 
 from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When
 from .errors import Va2pddlError
-from .model import FULL, NORMAL, SEMI, Action, Domain, Predicate, Problem, Task
+from .model import FULL, SEMI, Action, Domain, Predicate, Problem, Task
 
 #: the step bound N when --max-steps is not given: max(MIN_STEPS, STEPS_PER_OBJECT * objects)
 MIN_STEPS = 100
@@ -42,11 +43,9 @@ class VirtualSet:
     def all(self) -> tuple[Action, ...]:
         return self.full + self.semi
 
-    def kind_of(self, action_name: str) -> str:
-        for a in self.all:
-            if a.name == action_name:
-                return a.kind
-        return NORMAL
+    @cached_property
+    def by_name(self) -> dict[str, Action]:
+        return {a.name: a for a in self.all}
 
 
 def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ()) -> VirtualSet:

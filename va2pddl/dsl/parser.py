@@ -104,7 +104,7 @@ def parse_file(path: str | Path) -> Spec:
 def _syntax_error(e: UnexpectedInput, src: Source) -> Va2pddlError:
     line, column = max(e.line, 1), max(e.column, 1)
     if isinstance(e, UnexpectedCharacters):
-        what = f"unexpected character {text_char(src, line, column)!r}"
+        what = f"unexpected character {_text_char(src, line, column)!r}"
         expected = set(e.allowed)
     elif isinstance(e, UnexpectedEOF):
         what, expected = "unexpected end of file", set(e.expected)
@@ -125,7 +125,7 @@ def _syntax_error(e: UnexpectedInput, src: Source) -> Va2pddlError:
     return Va2pddlError(f"syntax error: {what}{tail}", Span(src, line, column))
 
 
-def text_char(src: Source, line: int, column: int) -> str:
+def _text_char(src: Source, line: int, column: int) -> str:
     text = src.line(line)
     return text[column - 1] if 0 < column <= len(text) else "?"
 
@@ -190,13 +190,13 @@ class _ToSpec(Transformer):
 
     # blocks
     def static_block(self, _kw, *heads: Atom) -> Spec:
-        return Spec(statics=tuple(StaticDecl(h) for h in heads), sources=(self.src.name,))
+        return Spec(statics=tuple(StaticDecl(h) for h in heads))
 
     def dynamic_decl(self, novirtual, head: Atom, requirement: Formula) -> DynamicDecl:
         return DynamicDecl(head, requirement, virtual=novirtual is None)
 
     def dynamic_block(self, _kw, *decls: DynamicDecl) -> Spec:
-        return Spec(dynamics=tuple(decls), sources=(self.src.name,))
+        return Spec(dynamics=tuple(decls))
 
     def cost(self, tok: Token):
         return (float(tok), _span(self.src, tok))
@@ -213,16 +213,16 @@ class _ToSpec(Transformer):
         return ActionDecl(head, value, span, pre, tuple(effects))
 
     def action_block(self, _kw, *decls: ActionDecl) -> Spec:
-        return Spec(actions=tuple(decls), sources=(self.src.name,))
+        return Spec(actions=tuple(decls))
 
     def init_block(self, _kw, *facts: Atom) -> Spec:
-        return Spec(init=tuple(facts), sources=(self.src.name,))
+        return Spec(init=tuple(facts))
 
     def goal_block(self, kw: Token, formula: Formula) -> Spec:
-        return Spec(goals=((formula, _span(self.src, kw)),), sources=(self.src.name,))
+        return Spec(goals=((formula, _span(self.src, kw)),))
 
     def start(self, *blocks: Spec) -> Spec:
-        spec = Spec(sources=(self.src.name,))
+        spec = Spec()
         for b in blocks:
-            spec = spec.merge(Spec(b.statics, b.dynamics, b.actions, b.init, b.goals))
+            spec = spec.merge(b)
         return spec

@@ -162,7 +162,6 @@ class Spec:
     actions: tuple[ActionDecl, ...] = ()
     init: tuple[Atom, ...] = ()
     goals: tuple[tuple[Formula, Span], ...] = ()
-    sources: tuple[str, ...] = ()
 
     def merge(self, other: Spec) -> Spec:
         return Spec(
@@ -171,7 +170,6 @@ class Spec:
             self.actions + other.actions,
             self.init + other.init,
             self.goals + other.goals,
-            self.sources + other.sources,
         )
 
 

@@ -62,9 +62,10 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
     the task needs, naming what it lacks.
     """
     if name == DEFAULT_PLANNER:
+        installed = oneshot_names()
         for candidate in AUTO_ORDER:
             p = PLANNERS[candidate]
-            if not p.lacks(needed) and p.engine in oneshot_names():
+            if not p.lacks(needed) and p.engine in installed:
                 return p
         raise PlannerChoiceError(f"no installed planner supports {', '.join(sorted(needed))}")
     p = PLANNERS.get(name) or _from_up(name)

@@ -62,9 +62,6 @@ class Domain:
     def dynamic(self) -> tuple[Predicate, ...]:
         return tuple(p for p in self.predicates if not p.static)
 
-    def with_actions(self, actions: tuple[Action, ...]) -> Domain:
-        return Domain(self.predicates, actions, self.constants)
-
 
 @dataclass(frozen=True)
 class Problem:
