@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import IntEnum
+from pathlib import Path
 
 
 class ExitCode(IntEnum):
@@ -66,3 +67,22 @@ class PlannerChoiceError(Va2pddlError):
     """An unknown planner, or one that lacks what the task needs."""
 
     exit_code = ExitCode.BAD_PLANNER
+
+
+def read_source(path: str | Path) -> Source:
+    """Read a DSL or PDDL file as UTF-8 text; anything else is an error at 1:1."""
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except IsADirectoryError:
+        raise Va2pddlError(f"{p}: is a directory, expected a text file") from None
+    except OSError as e:
+        raise Va2pddlError(f"{p}: cannot read: {e.strerror}") from None
+    span = Span(Source(str(p), ""), 1, 1)
+    if b"\x00" in data:
+        raise Va2pddlError("not a text file (it contains NUL bytes)", span)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise Va2pddlError(f"not a UTF-8 text file (bad byte at offset {e.start})", span) from None
+    return Source(str(p), text)

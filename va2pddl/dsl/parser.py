@@ -9,7 +9,7 @@ from pathlib import Path
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from ..errors import Source, Span, Va2pddlError
+from ..errors import Source, Span, Va2pddlError, read_source
 from .syntax import (
     ActionDecl,
     Add,
@@ -60,25 +60,6 @@ _READABLE = {
 def _parser() -> Lark:
     grammar = files("va2pddl.dsl").joinpath("grammar.lark").read_text(encoding="utf-8")
     return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True)
-
-
-def read_source(path: str | Path) -> Source:
-    """Read a DSL file as UTF-8 text; anything else is an error at 1:1."""
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except IsADirectoryError:
-        raise Va2pddlError(f"{p}: is a directory, expected a DSL file") from None
-    except OSError as e:
-        raise Va2pddlError(f"{p}: cannot read: {e.strerror}") from None
-    span = Span(Source(str(p), ""), 1, 1)
-    if b"\x00" in data:
-        raise Va2pddlError("not a text file (it contains NUL bytes)", span)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise Va2pddlError(f"not a UTF-8 text file (bad byte at offset {e.start})", span) from None
-    return Source(str(p), text)
 
 
 def parse(text: str, source: str = "<string>") -> Spec:
