@@ -36,9 +36,9 @@ def test_preconditions_effects_and_costs_follow_table_4():
     vset = virtual_actions(load("rooms-case1").domain, max_steps=50)
     e = next(a for a in vset.full if a.name == "full_e_doorStatus")
     d = next(a for a in vset.full if a.name == "full_d_doorStatus")
-    assert str(e.precondition) == "(door(A) & doorStatusValue(B)) & not doorStatus(A,B)"
+    assert str(e.precondition) == "door(A) & doorStatusValue(B) & not doorStatus(A,B)"
     assert str(e.effects[0]) == "doorStatus(A,B)" and str(d.effects[0]) == "-doorStatus(A,B)"
-    assert str(d.precondition) == "(door(A) & doorStatusValue(B)) & doorStatus(A,B)"
+    assert str(d.precondition) == "door(A) & doorStatusValue(B) & doorStatus(A,B)"
     assert e.cost == 1 * 50 * 50 and vset.semi[0].cost == 1 * 50
     assert e.kind == FULL and vset.semi[0].kind == SEMI
 
@@ -90,6 +90,7 @@ def test_virtual_json_lists_the_documented_keys(runner):
         "precondition",
         "effect",
         "cost",
+        "requirement_from",
     }
     full = [r for r in rows if r["kind"] == "full"]
     assert [(r["name"], r["polarity"], r["predicate"], r["cost"]) for r in full] == [

@@ -8,20 +8,41 @@ from pathlib import Path
 
 from .dsl import parse_file
 from .engines import DEFAULT_PLANNER, Outcome, planner, solve
-from .errors import Va2pddlError
+from .engines.plan_file import read_plan
+from .errors import Va2pddlError, read_source
 from .explain import Explanation, explanation
-from .model import Task, build, features
-from .orchestrate import Orchestrator
+from .model import SEMI, Task, build, features
+from .orchestrate import Orchestrator, plan_verdict
 from .pddl import to_up, write_pddl
-from .virtual import VirtualSet, default_max_steps, virtual_actions
+from .pddl.read import is_pddl, read_pddl
+from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virtual_actions
 
 
 def load(domain: str | Path, problem: str | Path | None = None) -> Task:
-    """Parse and check a DSL domain, and optionally a problem in a second file."""
+    """Read a domain, and optionally a problem in a second file: DSL or PDDL, told apart by
+    their text (a PDDL file starts with `(`)."""
+    pddl = is_pddl(read_source(domain))
+    if problem is not None and is_pddl(read_source(problem)) != pddl:
+        kind, other = ("PDDL", "DSL") if pddl else ("DSL", "PDDL")
+        raise Va2pddlError(
+            f"{problem}: the domain is {kind} but this file is {other}; give both in one language"
+        )
+    if pddl:
+        return read_pddl(domain, problem)
     spec = parse_file(domain)
     if problem is not None:
         spec = spec.merge(parse_file(problem))
     return build(spec)
+
+
+def warnings(task: Task) -> list[str]:
+    """What the user should know about a task read from PDDL: requirements left open."""
+    return [
+        f"warning: no type or unary static precondition narrows {', '.join(p.universal)} of "
+        f"{p.name}; its virtual actions range over every object"
+        for p in task.domain.dynamic
+        if p.universal
+    ]
 
 
 def task_name(domain: str | Path, problem: str | Path | None = None) -> str:
@@ -38,8 +59,15 @@ def compile_pddl(
     kinds: tuple[str, ...] = (),
 ) -> list[Path]:
     """Write the task as PDDL with action costs: domain.pddl, and problem.pddl if any,
-    with the virtual actions of `vset` of the given kinds added."""
+    with the virtual actions of `vset` of the given kinds added.
+
+    With the semi ones, the file is the first call of stage 2 (Sec. 5.1, step 2): the
+    virtual actions whose effect is a goal literal are switched off, as the goal-list loop
+    does, or a planner would reach the goal by a virtual step and say nothing.
+    """
     extra = tuple(a for a in vset.all if a.kind in kinds) if vset is not None else ()
+    if SEMI in kinds and task.problem is not None:
+        task, extra = disable(task, extra, task.problem.goal)
     return write_pddl(
         to_up(task, task.domain.actions + extra, name=name),
         out_dir,
@@ -77,6 +105,27 @@ def virtual(
     """The virtual actions of the task's domain (Algorithm 1) with the paper's costs."""
     n = max_steps if max_steps is not None else default_max_steps(len(task.objects))
     return virtual_actions(task.domain, n, no_virtual)
+
+
+def explain_plan(
+    task: Task,
+    plan_file: str | Path,
+    max_steps: int | None = None,
+    no_virtual: tuple[str, ...] = (),
+) -> Explanation:
+    """Explain a plan another planner found on `compile --virtual all` output (Sec. 5.2).
+
+    `task` is the original task, or the compiled one: virtual operators in its domain are
+    recognised by their names and used as they are.
+    """
+    if task.problem is None:
+        raise Va2pddlError("no problem to explain: give the problem file too")
+    task, found = split_virtual(task)
+    vset = found if found is not None else virtual(task, max_steps, no_virtual)
+    problem = to_up(task, task.domain.actions + vset.all)
+    steps = read_plan(plan_file, problem)
+    run = plan_verdict(task, vset, steps, f"plan file {Path(plan_file).name}")
+    return explanation(run, task, vset)
 
 
 def explain(

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
-from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When
+from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When, conjuncts
 from .errors import Va2pddlError
 from .model import FULL, SEMI, Action, Domain, Predicate, Problem, Task
 
@@ -88,6 +89,33 @@ def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ())
     return VirtualSet(tuple(full), tuple(semi), c, max_steps)
 
 
+def split_virtual(task: Task) -> tuple[Task, VirtualSet | None]:
+    """Take back out the virtual operators of a domain that `compile --virtual` wrote.
+
+    An action named `full_e_s`, `full_d_s`, `semi_e_s` or `semi_d_s` for a dynamic predicate
+    s is taken for a virtual action of that kind. None when the domain has no such action.
+    """
+    dynamic = {p.name.lower() for p in task.domain.dynamic}
+    normal: list[Action] = []
+    found: dict[str, list[Action]] = {FULL: [], SEMI: []}
+    for a in task.domain.actions:
+        kind, _, rest = a.name.partition("_")
+        polarity, _, pred = rest.partition("_")
+        if kind in found and polarity in ("e", "d") and pred.lower() in dynamic:
+            found[kind].append(replace(a, kind=kind))
+        else:
+            normal.append(a)
+    if not found[FULL] and not found[SEMI]:
+        return task, None
+    c = max((a.cost for a in normal), default=1) or 1
+    semi_cost = found[SEMI][0].cost if found[SEMI] else None
+    n = semi_cost // c if semi_cost else math.isqrt(found[FULL][0].cost // c)
+    domain = replace(task.domain, actions=tuple(normal))
+    return replace(task, domain=domain), VirtualSet(
+        tuple(found[FULL]), tuple(found[SEMI]), c, max(n, 1)
+    )
+
+
 def _virtual(p: Predicate, positive: bool, kind: str, cost: int) -> Action:
     """`X_e_s`: precondition R & not s, effect s; `X_d_s`: precondition R & s, effect -s."""
     head = Atom(p.name, tuple(Var(v) for v in p.params))
@@ -95,7 +123,8 @@ def _virtual(p: Predicate, positive: bool, kind: str, cost: int) -> Action:
     guard = Not(head) if positive else head
     effect: Add | Del = Add(head) if positive else Del(head)
     name = f"{kind}_{'e' if positive else 'd'}_{p.name}"
-    return Action(name, p.params, And((p.requirement, guard)), (effect,), cost, kind, p.span)
+    pre = And((*conjuncts(p.requirement), guard))  # R may be empty (`true`) in PDDL input
+    return Action(name, p.params, pre, (effect,), cost, kind, p.span)
 
 
 def effect_literal(action: Action) -> Atom | Not:

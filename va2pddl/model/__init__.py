@@ -1,7 +1,20 @@
 """The checked model built from the DSL."""
 
 from .check import build
-from .domain import FULL, NORMAL, SEMI, Action, Domain, Predicate, Problem, Task, features
+from .domain import (
+    BY_STATIC,
+    BY_TYPE,
+    FULL,
+    NORMAL,
+    SEMI,
+    UNIVERSE,
+    Action,
+    Domain,
+    Predicate,
+    Problem,
+    Task,
+    features,
+)
 
 __all__ = [
     "build",
@@ -14,4 +27,7 @@ __all__ = [
     "NORMAL",
     "SEMI",
     "FULL",
+    "BY_TYPE",
+    "BY_STATIC",
+    "UNIVERSE",
 ]

@@ -10,6 +10,9 @@ from ..errors import Span
 
 NORMAL, SEMI, FULL = "normal", "semi", "full"
 
+#: how an inferred requirement was found (Predicate.inferred)
+BY_TYPE, BY_STATIC, UNIVERSE = "type", "static", "universe"
+
 
 @dataclass(frozen=True)
 class Predicate:
@@ -22,6 +25,19 @@ class Predicate:
     requirement: Formula | None = None
     virtual: bool = True  # False: no virtual actions (paper Case 2 drops robAt's)
     span: Span | None = field(default=None, compare=False, repr=False)
+    # Where R came from, a parameter each, for PDDL input: "type", "static" (the unary
+    # static preconditions of the actions that use it) or "universe" (none found).
+    # Empty when R is declared, as in the DSL.
+    inferred: tuple[str, ...] = ()
+
+    @property
+    def universal(self) -> tuple[str, ...]:
+        """The parameters that range over every object because nothing narrows them."""
+        if not self.inferred:
+            return ()  # declared in the DSL
+        return tuple(
+            v for v, how in zip(self.params, self.inferred, strict=True) if how == UNIVERSE
+        )
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,8 @@ def environment() -> up.environment.Environment:
     env.error_used_name = False
     warnings.filterwarnings("ignore", message=".*already defined.*")
     warnings.filterwarnings("ignore", message="We cannot establish whether.*")
+    # UP's PDDLReader calls pyparsing's old names; the user can do nothing about it.
+    warnings.filterwarnings("ignore", message=".*deprecated - use.*")
     return env
 
 
