@@ -19,6 +19,7 @@ from . import api, report
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
 from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
+from .explain import Explanation
 from .model import FULL, SEMI, features
 from .pddl.write import write_atomically
 
@@ -54,8 +55,12 @@ class VirtualKinds(str, Enum):
 _KINDS = {"none": (), "full": (FULL,), "semi": (SEMI,), "all": (FULL, SEMI)}
 
 
-DomainArg = Annotated[Path, typer.Argument(help="DSL file with the domain (and maybe the task).")]
-ProblemArg = Annotated[Path | None, typer.Argument(help="DSL file with init and goal.")]
+DomainArg = Annotated[
+    Path, typer.Argument(help="The domain: a DSL file (maybe with the task too) or a PDDL file.")
+]
+ProblemArg = Annotated[
+    Path | None, typer.Argument(help="The problem: a DSL file with init and goal, or PDDL.")
+]
 PlannerOpt = Annotated[
     str, typer.Option("--planner", "-p", help="A planner of `va2pddl engines`, or auto.")
 ]
@@ -78,6 +83,10 @@ NoVirtualOpt = Annotated[
         "(repeatable); `novirtual` in the domain file says the same.",
     ),
 ]
+FormatReportOpt = Annotated[ReportFormat, typer.Option("--format", "-f", help="Report format.")]
+ReportOutOpt = Annotated[
+    Path | None, typer.Option("--output", "-o", help="Write the report to this file.")
+]
 MaxStepsOpt = Annotated[
     int | None,
     typer.Option(
@@ -88,6 +97,14 @@ MaxStepsOpt = Annotated[
         "(semi C*N, full C*N*N); default max(100, 4 x objects).",
     ),
 ]
+
+
+def _load(domain: Path, problem: Path | None):
+    """Read the task, and print what was inferred with too little to go on."""
+    task = api.load(domain, problem)
+    for w in api.warnings(task):
+        err.print(escape(w))
+    return task
 
 
 def _fail(e: Va2pddlError) -> None:
@@ -114,7 +131,7 @@ def compile_cmd(
 ) -> None:
     """Write the task as PDDL with action costs: OUTPUT/domain.pddl and OUTPUT/problem.pddl."""
     try:
-        task = api.load(domain, problem)
+        task = _load(domain, problem)
         name = api.task_name(domain, problem)
         vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
         written = api.compile_pddl(task, output, name, vset, _KINDS[virtual.value])
@@ -134,7 +151,7 @@ def plan_cmd(
 ) -> None:
     """Solve the task with one planner call and print the plan in the DSL's names."""
     try:
-        task = api.load(domain, problem)
+        task = _load(domain, problem)
         result = api.plan(task, planner, timeout, api.task_name(domain, problem))
     except Va2pddlError as e:
         _fail(e)
@@ -174,7 +191,7 @@ def virtual_cmd(
 ) -> None:
     """Print the virtual actions of the domain (Algorithm 1; the paper's Tables 4 and 5)."""
     try:
-        task = api.load(domain, problem)
+        task = _load(domain, problem)
         vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
     except Va2pddlError as e:
         _fail(e)
@@ -188,6 +205,7 @@ def virtual_cmd(
             "precondition": str(a.precondition),
             "effect": str(a.effects[0]),
             "cost": a.cost,
+            "requirement_from": _inferred(task, a),
         }
         for a in vset.semi + vset.full
     ]
@@ -209,6 +227,19 @@ def virtual_cmd(
             str(r["cost"]),
         )
     out.print(table)
+    inferred = [p for p in task.domain.dynamic if p.inferred]
+    if inferred:
+        out.print("requirements inferred from the PDDL (type, static precondition, or universe):")
+    for p in inferred:
+        how = ", ".join(f"{v} by {h}" for v, h in zip(p.params, p.inferred, strict=True))
+        shown = str(p.requirement) or "true"
+        out.print(escape(f"  {p.name}({', '.join(p.params)}): {shown}  [{how}]"))
+
+
+def _inferred(task, action) -> dict[str, str] | None:
+    """How each parameter's requirement was found, for a task read from PDDL."""
+    p = task.domain.by_name.get(action.name.split("_", 2)[2])
+    return dict(zip(p.params, p.inferred, strict=True)) if p is not None and p.inferred else None
 
 
 @app.command("explain")
@@ -224,16 +255,12 @@ def explain_cmd(
     call_timeout: Annotated[
         float | None, typer.Option("--call-timeout", min=0.1, help="Seconds a planner call.")
     ] = None,
-    fmt: Annotated[ReportFormat, typer.Option("--format", "-f", help="Report format.")] = (
-        ReportFormat.text
-    ),
-    output: Annotated[
-        Path | None, typer.Option("--output", "-o", help="Write the report to this file.")
-    ] = None,
+    fmt: FormatReportOpt = ReportFormat.text,
+    output: ReportOutOpt = None,
 ) -> None:
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3)."""
     try:
-        task = api.load(domain, problem)
+        task = _load(domain, problem)
         e = api.explain(
             task,
             planner,
@@ -245,6 +272,11 @@ def explain_cmd(
         )
     except Va2pddlError as exc:
         _fail(exc)
+    _report(e, fmt, output)
+
+
+def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
+    """Print or write the report, then exit: 0 when explained (or solved)."""
     if fmt is ReportFormat.json:
         text = report.as_json(e)
     elif fmt is ReportFormat.markdown:
@@ -269,13 +301,38 @@ def explain_cmd(
     raise typer.Exit(int(code))
 
 
+@app.command("explain-plan")
+def explain_plan_cmd(
+    domain: DomainArg,
+    problem: Annotated[Path, typer.Argument(help="The problem: DSL or PDDL.")],
+    plan_file: Annotated[
+        Path, typer.Argument(help="A plan over the virtual actions, e.g. Fast Downward's sas_plan.")
+    ],
+    no_virtual: NoVirtualOpt = None,
+    max_steps: MaxStepsOpt = None,
+    fmt: FormatReportOpt = ReportFormat.text,
+    output: ReportOutOpt = None,
+) -> None:
+    """Explain a plan that any planner found on `compile --virtual all` output.
+
+    DOMAIN and PROBLEM are the original task or the compiled files; give the same
+    --no-virtual and --max-steps as to `compile`.
+    """
+    try:
+        task = _load(domain, problem)
+        e = api.explain_plan(task, plan_file, max_steps, tuple(no_virtual or ()))
+    except Va2pddlError as exc:
+        _fail(exc)
+    _report(e, fmt, output)
+
+
 @app.command("engines")
 def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  # type: ignore[assignment]
     """List the planners, what each supports, and whether each fits the given task."""
     try:
         needed = None
         if domain is not None:
-            task = api.load(domain, problem)
+            task = _load(domain, problem)
             needed = features(task.domain.actions, task.problem.goal if task.problem else ())
     except Va2pddlError as e:
         _fail(e)

@@ -176,4 +176,4 @@ def _layout(run: Run) -> list[str]:
             f"  {spaced(show_goal(g))} can be reached on its own, but not where the "
             f"plan one level up needs it",
         ]
-    return ["layout problem"]
+    return ["layout problem:", f"  {spaced(run.reason)}"] if run.reason else ["layout problem"]

@@ -70,6 +70,28 @@ class Run:
     reached_alone: Goal | None = None  # a subgoal planned with no virtual step
 
 
+def plan_verdict(task: Task, virtual: VirtualSet, plan: tuple[Step, ...], source: str) -> Run:
+    """What one plan over the normal and all virtual actions says (for `explain-plan`).
+
+    The rules of the stages, read off a single plan: no virtual step, the task is solved;
+    a full step, a lack of action (with a semi step too, and a layout problem); semi steps
+    alone, a layout problem whose first subgoal is the first semi step's effect. Following
+    the goal list to its ring takes more planner calls, which `explain` makes.
+    """
+    assert task.problem is not None
+    kinds = [virtual.by_name[s.action].kind if s.action in virtual.by_name else None for s in plan]
+    goals: tuple[Goal, ...] = (task.problem.goal,)
+    if FULL in kinds:
+        verdict = "lack_of_action" if SEMI not in kinds else "lack_of_action_and_layout"
+        return Run(verdict, 1 if SEMI not in kinds else 2, source, plan, goals)
+    if SEMI in kinds:
+        step = plan[kinds.index(SEMI)]
+        sub = (ground_effect(virtual.by_name[step.action], step.args),)
+        note = f"{show_goal(sub)} is the first subgoal; `va2pddl explain` follows the goal list"
+        return Run("layout", 2, source, plan, goals + (sub,), reason=note)
+    return Run("solved", 0, source, plan, goals)
+
+
 @dataclass
 class Orchestrator:
     """Runs the stages for one task with one planner."""
