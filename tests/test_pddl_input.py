@@ -1,0 +1,259 @@
+"""PDDL in: reading with UP's PDDLReader, inferred requirements, and the flaws explained.
+
+The acceptance tests run the real planner on the PDDL templates (gripper untyped,
+blocksworld typed, logistics typed with costs), each with one injected flaw.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from va2pddl import api
+from va2pddl.cli import app
+from va2pddl.errors import Va2pddlError
+
+from .conftest import TEMPLATES
+
+PDDL = TEMPLATES / "pddl"
+
+
+def task(domain: str, problem: str | None = None):
+    return api.load(PDDL / domain, PDDL / problem if problem else None)
+
+
+def test_gripper_keeps_the_names_as_the_file_writes_them():
+    t = task("gripper/domain.pddl", "gripper/problem.pddl")
+    assert "Ball1" in t.problem.objects and "roomA" in t.problem.objects
+    assert [str(g) for g in t.problem.goal][0] == "at(Ball1,roomB)"
+
+
+def test_static_predicates_are_those_in_no_effect():
+    t = task("gripper/domain.pddl", "gripper/problem.pddl")
+    assert {p.name for p in t.domain.predicates if p.static} == {"room", "ball", "gripper"}
+    assert {p.name for p in t.domain.dynamic} == {"at-robby", "at", "free", "carry"}
+
+
+def test_untyped_requirements_come_from_the_unary_static_preconditions():
+    d = task("gripper/domain.pddl", "gripper/problem.pddl").domain
+    assert str(d.predicate("at").requirement) == "ball(b) & room(r)"
+    assert d.predicate("at").inferred == ("static", "static")
+    assert str(d.predicate("carry").requirement) == "ball(b) & gripper(g)"
+    assert api.warnings(Task := task("gripper/domain.pddl", "gripper/problem.pddl")) == []
+    assert Task.domain.predicate("at-robby").universal == ()
+
+
+def test_typed_requirements_come_from_the_types():
+    d = task("logistics/domain.pddl", "logistics/problem.pddl").domain
+    assert str(d.predicate("in-truck").requirement) == "package(p) & truck(t)"
+    assert d.predicate("at").inferred == ("type", "type")
+    # a type with every object narrows nothing, and is no reason to warn
+    bw = task("blocksworld/domain.pddl", "blocksworld/problem.pddl")
+    assert bw.domain.predicate("on").inferred == ("type", "type") and api.warnings(bw) == []
+
+
+def test_an_argument_nothing_narrows_ranges_over_every_object_with_a_warning(tmp_path):
+    d = tmp_path / "d.pddl"
+    d.write_text(
+        "(define (domain w) (:predicates (p ?x) (q ?x))"
+        " (:action a :parameters (?x) :precondition (q ?x) :effect (and (p ?x) (not (q ?x)))))"
+    )
+    t = api.load(d)
+    assert t.domain.predicate("p").inferred == ("universe",)
+    assert any("narrows x of p;" in w for w in api.warnings(t))
+
+
+def test_action_costs_are_read_from_the_increase_effects():
+    t = task("logistics/domain.pddl", "logistics/problem.pddl")
+    costs = {a.name: a.cost for a in t.domain.actions}
+    assert costs == {
+        "load-truck": 1,
+        "unload-truck": 1,
+        "load-plane": 1,
+        "unload-plane": 1,
+        "drive": 2,
+        "fly": 5,
+    }
+
+
+def test_equality_quantifiers_and_implications_are_rewritten(tmp_path):
+    d = tmp_path / "d.pddl"
+    d.write_text(
+        "(define (domain e) (:requirements :adl) (:types t)"
+        " (:predicates (p ?x - t) (q ?x - t) (s ?x - t))"
+        " (:action a :parameters (?x - t ?y - t)"
+        "  :precondition (and (not (= ?x ?y)) (forall (?z - t) (imply (s ?z) (q ?z))))"
+        "  :effect (and (p ?x) (forall (?z - t) (when (q ?z) (not (q ?z)))))))"
+    )
+    p = tmp_path / "p.pddl"
+    p.write_text(
+        "(define (problem e1) (:domain e) (:objects o1 o2 - t)"
+        " (:init (s o1) (q o1)) (:goal (p o1)))"
+    )
+    t = api.load(d, p)
+    (a,) = t.domain.actions
+    # s is static: s(o1) holds and s(o2) does not, so the forall leaves q(o1) alone
+    assert str(a.precondition) == "not va_equal(x,y) & q(o1)"
+    assert api.plan(t).outcome.status == "solved"
+
+
+@pytest.mark.parametrize(
+    "domain, problem, status, expected",
+    [
+        ("gripper/domain.pddl", "gripper/problem.pddl", "solved", None),
+        ("gripper/domain_no_drop.pddl", "gripper/problem.pddl", "lack_of_action", "full_e_at"),
+        ("gripper/domain.pddl", "gripper/problem_nowhere.pddl", "layout", "Ball3"),
+        ("gripper/domain.pddl", "gripper/problem_no_ball_fact.pddl", "static_unmet", "ball(Ball3)"),
+        ("blocksworld/domain.pddl", "blocksworld/problem.pddl", "solved", None),
+        (
+            "blocksworld/domain_no_stack.pddl",
+            "blocksworld/problem.pddl",
+            "lack_of_action",
+            "full_e_on",
+        ),
+        ("blocksworld/domain.pddl", "blocksworld/problem_cycle.pddl", "layout", "clear(C)"),
+        ("logistics/domain.pddl", "logistics/problem.pddl", "solved", None),
+        (
+            "logistics/domain_no_load_plane.pddl",
+            "logistics/problem.pddl",
+            "lack_of_action",
+            "full_e_in-plane",
+        ),
+        (
+            "logistics/domain.pddl",
+            "logistics/problem_no_truck.pddl",
+            "layout",
+            "at(truck2,office1)",
+        ),
+        (
+            "logistics/domain.pddl",
+            "logistics/problem_no_city.pddl",
+            "static_unmet",
+            "in-city(office2,c)",
+        ),
+    ],
+)
+def test_each_injected_flaw_yields_its_explanation(domain, problem, status, expected):
+    e = api.explain(task(domain, problem), "fast-downward-opt", timeout=120)
+    assert e.status == status, e.text
+    if status == "lack_of_action":
+        assert e.virtual_steps and {s.action for s in e.virtual_steps} == {expected}
+    elif status == "layout":
+        assert e.ring is not None and any(expected in g.replace(" ", "") for g in e.ring)
+    elif status == "static_unmet":
+        assert expected in e.static_unmet
+    else:
+        assert all(s.kind == "normal" for s in e.plan)
+
+
+def test_the_lack_of_action_names_the_missing_literals():
+    e = api.explain(task("gripper/domain_no_drop.pddl", "gripper/problem.pddl"), timeout=120)
+    assert sorted(str(s) for s in e.virtual_steps) == [
+        f"full_e_at(Ball{i}, roomB)" for i in (1, 2, 3)
+    ]
+
+
+# -- refused with a position, never a traceback ------------------------------------------
+
+
+def _error(tmp_path: Path, domain: str, problem: str | None = None) -> Va2pddlError:
+    d = tmp_path / "d.pddl"
+    d.write_text(domain)
+    p = None
+    if problem is not None:
+        p = tmp_path / "p.pddl"
+        p.write_text(problem)
+    with pytest.raises(Va2pddlError) as info:
+        api.load(d, p)
+    return info.value
+
+
+@pytest.mark.parametrize(
+    "text, where, words",
+    [
+        (
+            "(define (domain x)\n (:durative-action a :parameters ()\n"
+            "  :duration (= ?duration 1) :condition () :effect ()))",
+            (2, 3),
+            "durative actions are not supported",
+        ),
+        (
+            "(define (domain x) (:predicates (p) (q))\n  (:derived (q) (p)))",
+            (2, 4),
+            "derived predicates are not supported",
+        ),
+        (
+            "(define (domain x) (:predicates (p))\n (:functions (fuel))\n"
+            " (:action a :parameters () :precondition (p) :effect (increase (fuel) 1)))",
+            (2, 15),
+            "numeric fluent fuel is not supported",
+        ),
+        (
+            "(define (domain x) (:predicates (p))\n (:action a :parameters ()\n"
+            "  :precondition (and (p) :effect (p)))",
+            (3, 39),
+            "PDDL syntax error",
+        ),
+    ],
+)
+def test_unsupported_features_and_syntax_errors_are_refused_at_their_position(
+    tmp_path, text, where, words
+):
+    e = _error(tmp_path, text)
+    assert e.span is not None and (e.span.line, e.span.column) == where, str(e)
+    assert words in e.message
+
+
+def test_a_disjunctive_goal_is_refused(tmp_path):
+    e = _error(
+        tmp_path,
+        "(define (domain x) (:predicates (p) (q)) (:action a :parameters () :effect (p)))",
+        "(define (problem y) (:domain x)\n (:init) (:goal (or (p) (q))))",
+    )
+    assert "conjunction of literals" in e.message and e.span.line == 2
+
+
+def test_a_dsl_domain_with_a_pddl_problem_is_refused(tmp_path):
+    p = tmp_path / "p.pddl"
+    p.write_text("(define (problem y) (:domain x) (:init) (:goal (p)))")
+    with pytest.raises(Va2pddlError, match="give both in one language"):
+        api.load(TEMPLATES / "rooms/domain.va", p)
+
+
+def test_the_cli_reports_a_pddl_error_without_a_traceback(runner, tmp_path):
+    d = tmp_path / "d.pddl"
+    d.write_text("(define (domain x) (:predicates (p))\n (:derived (p) (p)))")
+    result = runner.invoke(app, ["explain", str(d)])
+    assert result.exit_code == 2
+    assert f"{d}:2:3: derived predicates are not supported" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_virtual_shows_what_was_inferred(runner):
+    result = runner.invoke(
+        app, ["virtual", str(PDDL / "gripper/domain.pddl"), str(PDDL / "gripper/problem.pddl")]
+    )
+    assert result.exit_code == 0, result.output
+    assert "at(b, r): ball(b) & room(r)  [b by static, r by static]" in result.stdout
+    rows = json.loads(
+        runner.invoke(app, ["virtual", str(PDDL / "gripper/domain.pddl"), "-f", "json"]).stdout
+    )
+    assert next(r for r in rows if r["name"] == "semi_e_at")["requirement_from"] == {
+        "b": "static",
+        "r": "static",
+    }
+
+
+def test_compile_round_trips_and_keeps_the_virtual_operators(runner, tmp_path):
+    d, p = PDDL / "logistics/domain.pddl", PDDL / "logistics/problem.pddl"
+    result = runner.invoke(
+        app, ["compile", str(d), str(p), "--virtual", "all", "-o", str(tmp_path)]
+    )
+    assert result.exit_code == 0, result.output
+    original, back = api.load(d, p), api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    vset = api.virtual(original)
+    assert len(back.domain.actions) == len(original.domain.actions) + len(vset.all)
+    # the compiled task has the same optimal cost as the original (virtual steps cost more)
+    assert api.plan(back).cost == api.plan(original).cost == 26
