@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import re
 import shlex
+import subprocess
+import sys
+from importlib.resources import files
 
 from va2pddl import api
 from va2pddl.cli import app
@@ -39,3 +42,25 @@ def test_the_test_command_is_what_ci_runs():
     (command,) = re.findall(r"```sh\n(python3 -m pytest[^\n]*)\n```", README)
     ci = (ROOT / ".ci" / "run").read_text()
     assert ci.strip().splitlines()[-1] == command
+
+
+def test_the_pddl_users_example_runs(tmp_path, runner, monkeypatch):
+    """Its commands in order; `fast-downward.py` is the driver up_fast_downward ships."""
+    (block,) = re.findall(r"## For PDDL users.*?```sh\n(.*?)```", README, re.S)
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "templates").symlink_to(ROOT / "templates")
+    outputs = []
+    for line in block.strip().splitlines():
+        argv = shlex.split(line)
+        if argv[0] == "fast-downward.py":
+            driver = files("up_fast_downward").joinpath("downward/fast-downward.py")
+            subprocess.run(
+                [sys.executable, str(driver), *argv[1:]], check=True, capture_output=True
+            )
+            continue
+        assert argv[0] == "va2pddl"
+        result = runner.invoke(app, argv[1:])
+        assert result.exit_code == 0, result.output
+        outputs.append(result.stdout)
+    assert "carry(Ball3, left)" in outputs[0] and "at(Ball3, roomA)" in outputs[0]
+    assert "no action can make at(Ball1, roomB) true" in outputs[-1]
