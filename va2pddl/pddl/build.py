@@ -31,6 +31,14 @@ class SparseProblem(Problem):
     def initial_values(self):
         return dict(self.explicit_initial_values)
 
+    def clone(self):
+        """A SparseProblem again: up_fast_downward clones the problem before writing it
+        (to add its goal action), and a plain clone would write dense again (18 s instead
+        of 0.2 s at 20 corridor rooms)."""
+        new = super().clone()
+        new.__class__ = SparseProblem
+        return new
+
 
 @lru_cache(maxsize=1)
 def environment() -> up.environment.Environment:
