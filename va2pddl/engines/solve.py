@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
@@ -42,6 +47,7 @@ class Outcome:
     optimal: bool = False
     seconds: float = 0.0
     reason: str = ""
+    in_planner: float = 0.0  # inside the planner's processes
 
 
 def oneshot_names() -> list[str]:
@@ -102,13 +108,15 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     left = None if timeout is None else max(timeout - outcome.seconds, 0.1)
     check = _solve_once(problem, PLANNERS[p.confirm_with], left)
     seconds = outcome.seconds + check.seconds
+    inside = outcome.in_planner + check.in_planner
     if check.status == "unsolvable":
-        return replace(outcome, seconds=seconds)
+        return replace(outcome, seconds=seconds, in_planner=inside)
     return replace(
         check,
         planner=p.name,
         optimal=False,
         seconds=seconds,
+        in_planner=inside,
         reason=f"{p.name} answered unsolvable, but {p.confirm_with} answered "
         f"{check.status}" + (f" ({check.reason})" if check.reason else ""),
     )
@@ -117,10 +125,18 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
 def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
     env = environment()
     start = time.perf_counter()
-    with env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine:
+    with (
+        env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine,
+        _private_cwd(),
+    ):
         engine.skip_checks = True  # our registry, not the engine's claim, decides support
-        result = engine.solve(problem, timeout=timeout)
+        try:
+            result = engine.solve(problem, timeout=timeout)
+        except BaseException:
+            _kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
+            raise
     seconds = time.perf_counter() - start
+    in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
     log = "\n".join(m.message for m in result.log_messages or ())
     status, reason = _status(result.status, result.plan is not None, log)
     plan = None
@@ -131,7 +147,33 @@ def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
             Step(ai.action.name, tuple(str(x) for x in ai.actual_parameters))
             for ai in result.plan.actions
         )
-    return Outcome(status, p.name, plan, p.optimal and status == "solved", seconds, reason)
+    return Outcome(
+        status, p.name, plan, p.optimal and status == "solved", seconds, reason, in_planner
+    )
+
+
+@contextmanager
+def _private_cwd() -> Iterator[None]:
+    """Run the planner in a fresh directory: Fast Downward's driver writes `output.sas` into
+    the working directory, so two runs in one directory overwrite each other's task (seen
+    as plans that do not validate when the benchmark ran two jobs at once)."""
+    old = os.getcwd()
+    with tempfile.TemporaryDirectory(prefix="va2pddl-") as tmp:
+        os.chdir(tmp)
+        try:
+            yield
+        finally:
+            os.chdir(old)
+
+
+def _kill(engine) -> None:
+    """Kill the planner's process group (UP starts it in its own session)."""
+    proc = getattr(engine, "_process", None)
+    if proc is not None and proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
 
 
 def _valid(problem: Problem, plan) -> bool:
