@@ -116,7 +116,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "text",
     }
     assert [c["stage"] for c in data["calls"]] == [0, 1]
-    assert set(data["calls"][0]) == {"stage", "goal", "status", "seconds"}
+    assert set(data["calls"][0]) == {"stage", "goal", "status", "seconds", "in_planner"}
     assert data["virtual_steps"] == [
         {"action": "full_e_doorStatus", "args": ["door12", "opened"], "kind": "full"}
     ]

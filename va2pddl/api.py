@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .dsl import parse_file
-from .engines import DEFAULT_PLANNER, Outcome, planner, solve
+from .engines import DEFAULT_PLANNER, PLANNERS, Outcome, planner, solve
 from .engines.plan_file import read_plan
 from .errors import Va2pddlError, read_source
 from .explain import Explanation, explanation
@@ -16,6 +16,13 @@ from .orchestrate import Orchestrator, plan_verdict
 from .pddl import to_up, write_pddl
 from .pddl.read import is_pddl, read_pddl
 from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virtual_actions
+
+#: how `explain` runs the stages (see explain's docstring)
+MODES = ("fast", "naive")
+DEFAULT_MODE = "fast"
+#: the planners of the fast mode: stage 0, and the stages with virtual actions under `auto`
+SATISFICING = "fast-downward"
+FAST_PLANNER = "fd-greedy"
 
 
 def load(domain: str | Path, problem: str | Path | None = None) -> Task:
@@ -136,17 +143,33 @@ def explain(
     timeout: float | None = None,
     call_timeout: float | None = None,
     progress: Callable[[str], None] = lambda _m: None,
+    mode: str = DEFAULT_MODE,
 ) -> Explanation:
-    """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2)."""
+    """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
+
+    `mode` "naive" calls the one planner at every stage, with every virtual action, as the
+    paper does; "fast" (the default) plans stage 0 with a satisficing planner (any plan
+    will do) and prunes the semi virtual actions of relaxed-reachable atoms (reach.py).
+    """
+    if mode not in MODES:
+        raise Va2pddlError(f"unknown mode {mode!r}; expected one of: {', '.join(MODES)}")
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
     vset = virtual(task, max_steps, no_virtual)
     needed = features(task.domain.actions + vset.all, task.problem.goal)
+    if mode == "fast" and planner_name == DEFAULT_PLANNER:
+        planner_name = FAST_PLANNER
     p = planner(planner_name, needed)
-    if not p.optimal:
+    if not p.optimal and mode == "naive":
         progress(
             f"warning: {p.name} does not minimise cost, so it may use more virtual "
             f"actions than needed"
         )
-    run = Orchestrator(task, vset, p, timeout, call_timeout, progress).run()
+    first = None
+    if mode == "fast":
+        sat = PLANNERS[SATISFICING]
+        first = sat if not sat.lacks(features(task.domain.actions, task.problem.goal)) else None
+    run = Orchestrator(
+        task, vset, p, timeout, call_timeout, progress, first=first, prune=mode == "fast"
+    ).run()
     return explanation(run, task, vset)

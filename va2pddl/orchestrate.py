@@ -15,6 +15,7 @@ from .dsl.syntax import Atom, Not
 from .engines import Outcome, Planner, Step, solve
 from .model import FULL, SEMI, Action, Problem, Task
 from .pddl import to_up
+from .reach import relaxed_reachable
 from .static_check import Finding, check
 from .virtual import VirtualSet, disable, ground_effect
 
@@ -50,7 +51,8 @@ class Call:
     stage: int
     goal: str
     status: str
-    seconds: float
+    seconds: float  # the whole call: building the UP problem, writing PDDL, the planner
+    in_planner: float = 0.0  # inside the planner's processes (UP's engine_internal_time)
 
 
 @dataclass(frozen=True)
@@ -102,12 +104,18 @@ class Orchestrator:
     timeout: float | None = None  # in total
     call_timeout: float | None = None  # per planner call
     progress: Callable[[str], None] = lambda _msg: None
+    # Stage 0 needs any plan, not a cheap one: a satisficing planner may take it.
+    first: Planner | None = None
+    # Switch off the semi X_e_s whose s the normal actions reach in the delete relaxation
+    # (reach.py); a pruned call that finds no plan is made again without the pruning.
+    prune: bool = False
     calls: list[Call] = field(default_factory=list)
     _start: float = field(default_factory=time.perf_counter)
     _last_plan: tuple[Step, ...] | None = None
     _goals: list[Goal] = field(default_factory=list)
     _last_actions: tuple[Action, ...] = ()
     _last_task: Task | None = None
+    _pruned: tuple[Task, tuple[Action, ...]] | None = None
 
     def run(self) -> Run:
         for stage in STAGES:
@@ -133,7 +141,7 @@ class Orchestrator:
         """Stages 0 and 1: one call for the goal G."""
         assert self.task.problem is not None
         goal = self.task.problem.goal
-        outcome = self._call(stage, goal, self._actions(stage), self.task)
+        outcome, _, _ = self._attempt(stage, goal, disable_goal=False)
         self._goals = [goal]
         if outcome.status == "unsolvable":
             return None
@@ -152,8 +160,7 @@ class Orchestrator:
         kinds = self.virtual.by_name
         while len(goals) <= MAX_GOALS:
             g = goals[-1]
-            task, actions = self._disabled(g, self._actions(stage))
-            outcome = self._call(stage, g, actions, task)
+            outcome, task, actions = self._attempt(stage, g, disable_goal=True)
             if outcome.status == "unsolvable":
                 self._last_actions, self._last_task = actions, task
                 return None  # on to stage 3 with g, the last goal of L
@@ -193,28 +200,73 @@ class Orchestrator:
         virtual = tuple(a for a in self.virtual.all if a.kind in stage.kinds)
         return self.task.domain.actions + virtual
 
-    def _disabled(self, goal: Goal, actions: tuple[Action, ...]) -> tuple[Task, tuple[Action, ...]]:
-        """The task for goal g, with the virtual actions whose effect is in g switched off."""
-        assert self.task.problem is not None
-        p = self.task.problem
-        task = Task(self.task.domain, Problem(p.objects, p.init, goal))
-        normal = self.task.domain.actions
-        task, virtual = disable(task, actions[len(normal) :], goal)
-        return task, normal + virtual
+    def _attempt(
+        self, stage: Stage, goal: Goal, disable_goal: bool
+    ) -> tuple[Outcome, Task, tuple[Action, ...]]:
+        """One call for goal g at this stage: pruned first where pruning is on, and again
+        without it if the pruned call finds no plan."""
+        bases = [(self.task, self.virtual.all)]
+        if self.prune and SEMI in stage.kinds:  # a full X_e_s never has a reachable s
+            bases.insert(0, self._pruned_base(stage))
+        for i, (base, virtual) in enumerate(bases):
+            task, actions = self._task_for(stage, goal, base, virtual, disable_goal)
+            outcome = self._call(stage, goal, actions, task, pruned=i < len(bases) - 1)
+            if outcome.status != "unsolvable":
+                break
+        return outcome, task, actions
 
-    def _call(self, stage: Stage, goal: Goal, actions: tuple[Action, ...], task: Task) -> Outcome:
+    def _task_for(self, stage, goal, base: Task, virtual, disable_goal: bool):
+        """The task for goal g with this stage's virtual actions; with `disable_goal`, those
+        whose effect is in g switched off (Sec. 5.1 step 2)."""
+        assert base.problem is not None
+        p = base.problem
+        task = Task(base.domain, Problem(p.objects, p.init, goal))
+        kept = tuple(a for a in virtual if a.kind in stage.kinds)
+        if disable_goal:
+            task, kept = disable(task, kept, goal)
+        return task, self.task.domain.actions + kept
+
+    def _pruned_base(self, stage: Stage) -> tuple[Task, tuple[Action, ...]]:
+        if self._pruned is None:
+            start = time.perf_counter()
+            reach = relaxed_reachable(self.task, self._remaining())
+            seconds = time.perf_counter() - start
+            # Fast Downward's translator: all of it is planner time
+            secs = round(seconds, 3)
+            call = Call(stage.number, "(relaxed reachability)", "done", secs, secs)
+            self.calls.append(call)
+            if reach is None:
+                self._pruned = (self.task, self.virtual.all)
+            else:
+                self._pruned = disable(self.task, self.virtual.all, tuple(sorted(reach, key=str)))
+                off = len(reach)
+                self.progress(f"  pruning: {off} atoms are reachable without virtual actions")
+        return self._pruned
+
+    def _call(
+        self, stage: Stage, goal: Goal, actions: tuple[Action, ...], task: Task, pruned=False
+    ) -> Outcome:
         limit = self._remaining()
-        shown = show_goal(goal)
+        shown = show_goal(goal) + (" [pruned]" if pruned else "")
+        planner = self.first if stage.number == 0 and self.first is not None else self.planner
         if limit is not None and limit <= 0:
             outcome = Outcome(
                 "timeout", self.planner.name, reason="the total time limit was reached"
             )
         else:
             self.progress(
-                f"  planning for {shown} with {self.planner.name} ({len(actions)} action schemas)"
+                f"  planning for {shown} with {planner.name} ({len(actions)} action schemas)"
             )
-            outcome = solve(to_up(task, actions), self.planner, limit)
-        self.calls.append(Call(stage.number, shown, outcome.status, round(outcome.seconds, 3)))
+            outcome = solve(to_up(task, actions), planner, limit)
+        self.calls.append(
+            Call(
+                stage.number,
+                shown,
+                outcome.status,
+                round(outcome.seconds, 3),
+                round(outcome.in_planner, 3),
+            )
+        )
         self.progress(
             f"  -> {outcome.status} in {outcome.seconds:.2f} s"
             + (f" ({outcome.reason})" if outcome.reason else "")

@@ -64,6 +64,13 @@ def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ())
         )
     if max_steps < 1:
         raise Va2pddlError(f"--max-steps must be at least 1, got {max_steps}")
+    reserved = next((p for p in domain.predicates if p.name.startswith(DISABLED_PREFIX)), None)
+    if reserved is not None:
+        raise Va2pddlError(
+            f"predicate {reserved.name}: the prefix {DISABLED_PREFIX} is reserved by va2pddl; "
+            f"rename it",
+            reserved.span,
+        )
     produced = {
         (atom.pred, positive) for a in domain.actions for atom, positive in a.literal_effects()
     }
@@ -166,14 +173,14 @@ def disable(
             facts.setdefault(v.name, []).append(Atom(DISABLED_PREFIX + v.name, atom.args))
     if not facts:
         return task, virtual
-    taken = {p.name.lower() for p in task.domain.predicates}
+    # A schema switched off before (by pruning, or an earlier goal) keeps its guard and
+    # predicate; only the new facts are added.
+    taken = {p.name for p in task.domain.predicates}
     preds = list(task.domain.predicates)
     actions = []
     for v in virtual:
-        if v.name in facts:
-            name = DISABLED_PREFIX + v.name
-            if name.lower() in taken:
-                raise Va2pddlError(f"predicate {name} is reserved by va2pddl; rename it")
+        name = DISABLED_PREFIX + v.name
+        if v.name in facts and name not in taken:
             preds.append(Predicate(name, len(v.params), True, v.params))
             guard = Not(Atom(name, tuple(Var(p) for p in v.params)))
             v = Action(

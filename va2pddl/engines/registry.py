@@ -69,6 +69,18 @@ PLANNERS: dict[str, Planner] = {
             note="ENHSP A* with h^rmax (Java); a proof of no plan is confirmed by fd-hmax",
         ),
         Planner(
+            "fd-greedy",
+            "fast-downward",
+            (
+                (
+                    "fast_downward_search_config",
+                    "let(hff,ff(),lazy_greedy([hff],preferred=[hff],reopen_closed=false))",
+                ),
+            ),
+            note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
+            "but it steers clear of costly (virtual) actions",
+        ),
+        Planner(
             "fast-downward",
             "fast-downward",
             supports=_ALL - {"action_costs"},

@@ -1,0 +1,83 @@
+"""relaxed_reachable(task) -> atoms: what the normal actions reach when deletes are ignored.
+
+Computed by Fast Downward's translator (its relaxed reachability analysis, the one that
+proves a goal unreachable before any search), run on the task with an empty goal and
+`--keep-unimportant-variables`, so that the SAS file lists every reachable dynamic atom.
+
+Why (issue 4, "fast at scale"): a semi virtual action `X_e_s` for an atom s that normal
+actions reach anyway is a shortcut the heuristics love and the explanation rarely needs,
+and with it a search explores the whole normal state space before it trusts a virtual
+step. The orchestrator's `prune` switches such actions off, and calls again without the
+pruning where a pruned call finds no plan, so that no explanation is lost to it.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+from importlib.resources import files
+from pathlib import Path
+
+from unified_planning.exceptions import UPException
+from unified_planning.io import PDDLWriter
+
+from .dsl.syntax import Atom, Const
+from .model import Problem, Task
+from .pddl import to_up
+
+_ATOM = re.compile(r"^Atom ([^(]+)\((.*)\)$")
+
+
+def translator() -> Path:
+    return Path(str(files("up_fast_downward").joinpath("downward/fast-downward.py")))
+
+
+def relaxed_reachable(task: Task, timeout: float | None = None) -> frozenset[Atom] | None:
+    """The dynamic atoms reachable in the delete relaxation; None if the translator failed
+    or ran out of time (then nothing is pruned)."""
+    assert task.problem is not None
+    p = task.problem
+    empty_goal = Task(task.domain, Problem(p.objects, p.init, ()))
+    up_problem = to_up(empty_goal, task.domain.actions, name="reach")
+    writer = PDDLWriter(up_problem)
+    with tempfile.TemporaryDirectory(prefix="va2pddl-reach-") as tmp:
+        d, pr, sas = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output.sas"))
+        d.write_text(writer.get_domain())
+        pr.write_text(writer.get_problem())
+        cmd = [sys.executable, str(translator()), "--translate", "--sas-file", str(sas)]
+        cmd += [str(d), str(pr), "--translate-options", "--keep-unimportant-variables"]
+        if not _run(cmd, timeout) or not sas.exists():
+            return None
+        lines = sas.read_text().splitlines()
+    atoms = set()
+    for line in lines:
+        m = _ATOM.match(line)
+        if m is None:
+            continue
+        try:
+            fluent = writer.get_item_named(m.group(1))
+            args = [writer.get_item_named(a.strip()) for a in m.group(2).split(",") if a.strip()]
+        except UPException:
+            continue  # the translator's own atoms (new-axiom@0)
+        atoms.add(Atom(fluent.name, tuple(Const(a.name) for a in args)))
+    return frozenset(atoms)
+
+
+def _run(cmd: list[str], timeout: float | None) -> bool:
+    """Run the translator in its own process group; on a timeout or an interrupt the whole
+    group is killed, so no process is left behind."""
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    try:
+        return proc.wait(timeout=timeout) == 0
+    except subprocess.TimeoutExpired:
+        return False
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
