@@ -1,0 +1,65 @@
+"""The planner configurations a benchmark compares: a planner of the registry and a mode."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Config:
+    name: str
+    planner: str  # a name of `va2pddl engines`, or auto
+    mode: str  # api.MODES: naive (the paper's stages as they are) or fast
+    note: str
+
+
+CONFIGS: dict[str, Config] = {
+    c.name: c
+    for c in (
+        Config(
+            "naive",
+            "fast-downward-opt",
+            "naive",
+            "the paper's costs with a cost-optimal planner (FD A* LM-cut) at every stage",
+        ),
+        Config("enhsp-opt", "enhsp-opt", "naive", "ENHSP A* h^rmax at every stage"),
+        Config("symk", "symk-opt", "naive", "SymK symbolic search (cost-optimal) at every stage"),
+        Config(
+            "greedy",
+            "fd-greedy",
+            "naive",
+            "FD greedy h^FF on the real costs at every stage, every virtual action",
+        ),
+        Config(
+            "default",
+            "auto",
+            "fast",
+            "va2pddl's default: lama-first at stage 0, then fd-greedy with the virtual "
+            "actions of relaxed-reachable atoms pruned",
+        ),
+    )
+}
+
+
+def get(name: str) -> Config:
+    """A configuration by name; a planner of the registry is a naive configuration."""
+    from ..engines import PLANNERS
+    from ..errors import Va2pddlError
+
+    if name in CONFIGS:
+        return CONFIGS[name]
+    if name in PLANNERS:
+        return Config(name, name, "naive", f"{name} at every stage")
+    known = ", ".join([*CONFIGS, *PLANNERS])
+    raise Va2pddlError(f"unknown configuration {name!r}; expected one of: {known}")
+
+
+def resolve(names: list[str]) -> list[str]:
+    """Check configuration names (each `get` knows); duplicates dropped."""
+    from ..errors import Va2pddlError
+
+    if not names:
+        raise Va2pddlError("--planners: give at least one configuration")
+    for name in names:
+        get(name)
+    return list(dict.fromkeys(names))

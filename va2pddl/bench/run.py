@@ -1,0 +1,178 @@
+"""run_matrix(tasks, configs) -> rows: every configuration on every task, each run a worker
+process in its own session, `jobs` at a time; a run past its time is killed with all its
+processes. Then results.csv, results.json and the plots.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from .suite import BenchTask
+
+#: seconds a worker gets beyond its own time limit (start-up, the last report) before it
+#: is stopped from outside
+GRACE = 30.0
+
+
+@dataclass(frozen=True)
+class Row:
+    task: str
+    family: str
+    size: int
+    config: str
+    expected: str
+    status: str
+    correct: bool
+    stage: int | None
+    wall: float
+    planner_seconds: float
+    own_seconds: float
+    startup: float  # Python and UP imports, before the run
+    calls: int
+    peak_mb: float
+    reason: str
+
+
+def correct(task: BenchTask, result: dict) -> bool:
+    """The status is the expected one, and the explanation names the objects it must."""
+    if result.get("status") != task.status:
+        return False
+    mentions = result.get("mentions", "")
+    return all(name in mentions for name in task.names)
+
+
+def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: set) -> Row:
+    cmd = [sys.executable, "-m", "va2pddl.bench.worker", "--domain", str(folder / task.domain)]
+    cmd += ["--problem", str(folder / task.problem), "--config", config]
+    cmd += ["--timeout", str(timeout)]
+    start = time.perf_counter()
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, text=True
+    )
+    live.add(proc)
+    try:
+        out, errors = proc.communicate(timeout=timeout + GRACE)
+        result = json.loads(out.strip().splitlines()[-1]) if out.strip() else {}
+    except subprocess.TimeoutExpired:
+        stop(proc)
+        result = {"status": "timeout", "reason": "killed after the time limit"}
+    finally:
+        live.discard(proc)
+    if not result:
+        last = (errors or "").strip().splitlines()[-1:] if "errors" in locals() else []
+        why = f"the worker exited with {proc.returncode}" + (f": {last[0]}" if last else "")
+        result = {"status": "error", "reason": why}
+    wall = result.get("wall", time.perf_counter() - start)
+    planner = result.get("planner_seconds", 0.0)
+    return Row(
+        task.name,
+        task.family,
+        task.size,
+        config,
+        task.status,
+        result["status"],
+        correct(task, result),
+        result.get("stage"),
+        round(wall, 3),
+        round(planner, 3),
+        round(max(wall - planner, 0.0), 3),
+        round(result.get("startup", 0.0), 3),
+        result.get("calls", 0),
+        result.get("peak_mb", 0.0),
+        result.get("reason", "")[:300],
+    )
+
+
+def stop(proc: subprocess.Popen) -> None:
+    """SIGTERM to the worker's group (it kills its planner call), SIGKILL if it lingers."""
+    for sig, wait in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 5.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def run_matrix(
+    folder: Path,
+    tasks: list[BenchTask],
+    configs: list[str],
+    timeout: float,
+    jobs: int = 1,
+    done: Callable[[Row], None] = lambda _r: None,
+) -> list[Row]:
+    """All (task, config) runs, `jobs` at a time; an interrupt stops every live worker."""
+    live: set[subprocess.Popen] = set()
+    lock = threading.Lock()
+    rows: list[Row] = []
+    pairs = [(t, c) for t in tasks for c in configs]
+    pool = ThreadPoolExecutor(max_workers=jobs)
+    try:
+        futures = [pool.submit(run_one, folder, t, c, timeout, live) for t, c in pairs]
+        for f in as_completed(futures):
+            row = f.result()
+            with lock:
+                rows.append(row)
+            done(row)
+    except BaseException:
+        for proc in list(live):
+            stop(proc)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    order = {(t.name, c): i for i, (t, c) in enumerate(pairs)}
+    return sorted(rows, key=lambda r: order[(r.task, r.config)])
+
+
+def write_results(rows: list[Row], out: Path) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    fields = list(Row.__dataclass_fields__)
+    with open(out / "results.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields)
+        w.writeheader()
+        w.writerows(asdict(r) for r in rows)
+    (out / "results.json").write_text(
+        json.dumps([asdict(r) for r in rows], indent=1), encoding="utf-8"
+    )
+    return [out / "results.csv", out / "results.json"]
+
+
+def summary(rows: list[Row], timeout: float) -> list[dict]:
+    """Per configuration: accuracy, time, memory, the largest corridor it explains, and the
+    largest share of va2pddl's own time on a run over 1 s."""
+    out = []
+    for config in dict.fromkeys(r.config for r in rows):
+        mine = [r for r in rows if r.config == config]
+        good = [r for r in mine if r.correct]
+        corridor = [r.size for r in good if r.family == "corridor" and r.wall <= timeout]
+        long_runs = [r for r in mine if r.wall > 1.0 and r.status not in ("timeout", "error")]
+        out.append(
+            {
+                "config": config,
+                "tasks": len(mine),
+                "correct": len(good),
+                "accuracy": round(len(good) / len(mine), 3) if mine else 0.0,
+                "total_wall": round(sum(r.wall for r in mine), 1),
+                "peak_mb": max((r.peak_mb for r in mine), default=0.0),
+                "largest_corridor": max(corridor, default=None),
+                "max_own_share": round(
+                    max((r.own_seconds / r.wall for r in long_runs), default=0), 3
+                ),
+            }
+        )
+    return out

@@ -1,0 +1,85 @@
+"""One benchmark run in its own process: `python -m va2pddl.bench.worker ...` explains one
+task with one configuration and writes what it measured as JSON.
+
+The process measures its own peak memory and that of its planner children. SIGTERM (sent
+by the runner or by Lab on a time limit) ends it through the normal exception path, so the
+planner call under way is killed with its whole process group (engines.solve).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import signal
+import sys
+import time
+from pathlib import Path
+
+from . import configs
+
+
+def _stop(signum, _frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def run(domain: str, problem: str, config: str, timeout: float) -> dict:
+    """Explain one task; every figure the runner records, as a dict."""
+    before = time.perf_counter()
+    from .. import api  # Python and UP start-up, recorded apart from the run
+    from ..errors import Va2pddlError
+
+    start = time.perf_counter()
+    startup = start - before
+    try:
+        cfg = configs.get(config)
+        task = api.load(domain, problem)
+        e = api.explain(task, cfg.planner, timeout=timeout, mode=cfg.mode)
+    except Va2pddlError as err:
+        return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}
+    wall = time.perf_counter() - start
+    planner = sum(c.in_planner for c in e.calls)
+    report = e.to_dict()
+    mentions = " ".join(
+        [*report["goal_list"], *(report["ring"] or []), *report["static_unmet"]]
+        + [f"{s['action']}({','.join(s['args'])})" for s in report["plan"] or []]
+    )
+    return {
+        "status": e.status,
+        "stage": e.stage,
+        "limited": e.limited,
+        "reason": "" if e.status != "unexplained" else e.text,
+        "wall": wall,
+        "startup": startup,
+        "planner_seconds": planner,
+        "calls": sum(1 for c in e.calls if not c.goal.startswith("(")),
+        "mentions": mentions,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--domain", required=True)
+    ap.add_argument("--problem", required=True)
+    ap.add_argument("--config", required=True)
+    ap.add_argument("--timeout", type=float, required=True)
+    ap.add_argument("--out", help="write the JSON here (default: stdout)")
+    args = ap.parse_args(argv)
+    signal.signal(signal.SIGTERM, _stop)
+    try:
+        result = run(args.domain, args.problem, args.config, args.timeout)
+    except KeyboardInterrupt:
+        result = {"status": "killed", "reason": "stopped by a signal"}
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    result["peak_mb"] = round(max(own, children) / 1024, 1)  # Linux: kilobytes
+    text = json.dumps(result)
+    if args.out:
+        Path(args.out).write_text(text, encoding="utf-8")
+    else:
+        print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
