@@ -167,3 +167,51 @@ def test_conditional_effect_and_disjunctive_requirement_yield_a_lack_of_action(p
     assert (e.status, e.stage) == ("lack_of_action", 1)
     assert [str(s) for s in e.virtual_steps] == ["full_e_inRoom(office)"]
     assert {s.action for s in e.plan} == {"full_e_inRoom", "moveTo", "wave"}
+
+
+def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypatch):
+    """Fast mode: the semi virtual actions of relaxed-reachable atoms are off in the first
+    try; if that try finds no plan, the same goal is planned again with all of them."""
+    fake = Scripted(
+        [
+            NO,  # stage 0
+            NO,  # stage 2, pruned
+            plan("semi_e_robAt(room4)", "moveTo(room5, room4, door45)"),  # unpruned
+            plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)"),  # pruned again
+        ]
+    )
+    monkeypatch.setattr(orch, "solve", fake)
+    monkeypatch.setattr(
+        orch, "relaxed_reachable", lambda task, limit: frozenset([atom("robAt(room4)")])
+    )
+    task = load("rooms-case2")
+    r = orch.Orchestrator(task, api.virtual(task), PLANNERS["fast-downward-opt"], prune=True).run()
+    assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
+    goals = [c.goal for c in r.calls]
+    assert goals == [
+        "robAt(room5)",
+        "(relaxed reachability)",
+        "robAt(room5) [pruned]",
+        "robAt(room5)",
+        "robAt(room4) [pruned]",
+    ]
+    pruned = fake.seen[1]
+    facts = {str(f) for f, v in pruned.explicit_initial_values.items() if v.is_true()}
+    assert f"{DISABLED_PREFIX}semi_e_robAt(room4)".lower() in {f.lower() for f in facts}
+
+
+def test_stage_0_may_take_another_planner(monkeypatch):
+    names = []
+
+    def fake(problem, planner, timeout):
+        names.append(planner.name)
+        return (
+            NO if len(names) == 1 else plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)")
+        )
+
+    monkeypatch.setattr(orch, "solve", fake)
+    task = load("rooms-case2")
+    orch.Orchestrator(
+        task, api.virtual(task), PLANNERS["fd-hmax"], first=PLANNERS["fast-downward"]
+    ).run()
+    assert names[0] == "fast-downward" and set(names[1:]) == {"fd-hmax"}

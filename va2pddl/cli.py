@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import signal
 import sys
 from enum import Enum
 from pathlib import Path
@@ -43,6 +44,11 @@ class ReportFormat(str, Enum):
     text = "text"
     json = "json"
     markdown = "markdown"
+
+
+class Mode(str, Enum):
+    fast = "fast"
+    naive = "naive"
 
 
 class VirtualKinds(str, Enum):
@@ -255,6 +261,14 @@ def explain_cmd(
     call_timeout: Annotated[
         float | None, typer.Option("--call-timeout", min=0.1, help="Seconds a planner call.")
     ] = None,
+    mode: Annotated[
+        Mode,
+        typer.Option(
+            "--mode",
+            help="fast: any plan at stage 0, prune relaxed-reachable semi virtual actions; "
+            "naive: the one planner at every stage, as in the paper.",
+        ),
+    ] = Mode.fast,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
@@ -269,6 +283,7 @@ def explain_cmd(
             timeout,
             call_timeout,
             progress=lambda m: err.print(escape(m)),
+            mode=mode.value,
         )
     except Va2pddlError as exc:
         _fail(exc)
@@ -440,8 +455,14 @@ def bench_cmd(
         out.print(str(path))
 
 
+def _interrupt(signum, _frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def main() -> None:
-    """Console entry point."""
+    """Console entry point. SIGTERM is an interrupt, so that the planner processes (each in
+    its own session) are killed on the way out, not left running."""
+    signal.signal(signal.SIGTERM, _interrupt)
     app()
 
 

@@ -21,7 +21,7 @@ from .suite import BenchTask
 _SCRIPT = '''#! /usr/bin/env python3
 """A Downward Lab experiment written by `va2pddl bench --export-lab`.
 
-Run it with `python3 experiment.py --all` (or by step: build, start, fetch, report).
+Run it with `python3 experiment.py --all` (or by step: build, start, parse, fetch, report).
 VA2PDDL_LAB_ENV=slurm uses Lab's SlurmEnvironment (partition from VA2PDDL_LAB_PARTITION,
 mail to VA2PDDL_LAB_EMAIL); otherwise LocalEnvironment runs here.
 """
@@ -58,9 +58,10 @@ def parse_worker(content, props):
         if key in result:
             props[key] = result[key]
     mentions = result.get("mentions", "")
+    static = json.loads(Path("static-properties").read_text())  # the run's own properties
     props["correct"] = int(
-        result.get("status") == props["expected"]
-        and all(name in mentions for name in props["names"])
+        result.get("status") == static["expected"]
+        and all(name in mentions for name in static["names"])
     )
 
 
@@ -91,6 +92,7 @@ for task in MATRIX["tasks"]:
 
 exp.add_step("build", exp.build)
 exp.add_step("start", exp.start_runs)
+exp.add_step("parse", exp.parse)
 exp.add_fetcher(name="fetch")
 exp.add_report(
     Report(attributes=["status", "correct", "wall", "planner_seconds", "calls", "peak_mb"]),
