@@ -59,7 +59,8 @@ def test_the_naive_configuration_agrees_on_a_grid_flaw(tmp_path):
 
 
 def test_relaxed_reachability_is_fast_downwards():
-    reach = relaxed_reachable(load("rooms-case2"))
+    reach, seconds = relaxed_reachable(load("rooms-case2"))
+    assert reach is not None and seconds > 0
     assert Atom("robAt", (Const("room1"),)) in reach
     assert Atom("robAt", (Const("room5"),)) not in reach
 

@@ -182,7 +182,7 @@ def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypa
     )
     monkeypatch.setattr(orch, "solve", fake)
     monkeypatch.setattr(
-        orch, "relaxed_reachable", lambda task, limit: frozenset([atom("robAt(room4)")])
+        orch, "relaxed_reachable", lambda task, limit: (frozenset([atom("robAt(room4)")]), 0.1)
     )
     task = load("rooms-case2")
     r = orch.Orchestrator(task, api.virtual(task), PLANNERS["fast-downward-opt"], prune=True).run()

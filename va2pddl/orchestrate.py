@@ -229,11 +229,9 @@ class Orchestrator:
     def _pruned_base(self, stage: Stage) -> tuple[Task, tuple[Action, ...]]:
         if self._pruned is None:
             start = time.perf_counter()
-            reach = relaxed_reachable(self.task, self._remaining())
-            seconds = time.perf_counter() - start
-            # Fast Downward's translator: all of it is planner time
-            secs = round(seconds, 3)
-            call = Call(stage.number, "(relaxed reachability)", "done", secs, secs)
+            reach, inside = relaxed_reachable(self.task, self._remaining())
+            seconds = round(time.perf_counter() - start, 3)
+            call = Call(stage.number, "(relaxed reachability)", "done", seconds, round(inside, 3))
             self.calls.append(call)
             if reach is None:
                 self._pruned = (self.task, self.virtual.all)

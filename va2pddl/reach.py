@@ -19,6 +19,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 from importlib.resources import files
 from pathlib import Path
 
@@ -36,9 +37,11 @@ def translator() -> Path:
     return Path(str(files("up_fast_downward").joinpath("downward/fast-downward.py")))
 
 
-def relaxed_reachable(task: Task, timeout: float | None = None) -> frozenset[Atom] | None:
-    """The dynamic atoms reachable in the delete relaxation; None if the translator failed
-    or ran out of time (then nothing is pruned)."""
+def relaxed_reachable(
+    task: Task, timeout: float | None = None
+) -> tuple[frozenset[Atom] | None, float]:
+    """The dynamic atoms reachable in the delete relaxation (None if the translator failed
+    or ran out of time: then nothing is pruned), and the seconds the translator took."""
     assert task.problem is not None
     p = task.problem
     empty_goal = Task(task.domain, Problem(p.objects, p.init, ()))
@@ -50,8 +53,11 @@ def relaxed_reachable(task: Task, timeout: float | None = None) -> frozenset[Ato
         pr.write_text(writer.get_problem())
         cmd = [sys.executable, str(translator()), "--translate", "--sas-file", str(sas)]
         cmd += [str(d), str(pr), "--translate-options", "--keep-unimportant-variables"]
-        if not _run(cmd, timeout) or not sas.exists():
-            return None
+        start = time.perf_counter()
+        ok = _run(cmd, timeout)
+        seconds = time.perf_counter() - start
+        if not ok or not sas.exists():
+            return None, seconds
         lines = sas.read_text().splitlines()
     atoms = set()
     for line in lines:
@@ -64,7 +70,7 @@ def relaxed_reachable(task: Task, timeout: float | None = None) -> frozenset[Ato
         except UPException:
             continue  # the translator's own atoms (new-axiom@0)
         atoms.add(Atom(fluent.name, tuple(Const(a.name) for a in args)))
-    return frozenset(atoms)
+    return frozenset(atoms), seconds
 
 
 def _run(cmd: list[str], timeout: float | None) -> bool:
