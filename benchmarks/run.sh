@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
-# Reproduces benchmarks/results/ (see benchmarks/RESULTS.md): the default configuration on
-# every suite with 300 s a run, and the baselines on the smaller tasks with 120 s a run, the
-# two at once (one core each), then one merged table and the plots.
+# Reproduces benchmarks/results/ (see benchmarks/RESULTS.md). Two runs at a time, one core
+# each: the default on every suite with 300 s a run beside the baselines on the tasks up to
+# 15 rooms with 120 s a run; then naive with pruning on the small corridors beside greedy
+# (no pruning) on three larger corridors; then one merged table and the plots. About 45
+# minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-benchmarks/results}
 tmp=$(mktemp -d)
-va2pddl bench cases grid corridor corridor-solvable --planners default \
-    --timeout 300 --out "$tmp/default" &
-va2pddl bench cases grid corridor corridor-solvable --planners naive,enhsp-opt,symk,greedy \
-    --max-size 15 --timeout 120 --out "$tmp/baselines" &
+all="cases grid corridor corridor-solvable"
+va2pddl bench $all --planners default --timeout 300 --out "$tmp/default" &
+va2pddl bench $all --planners naive,enhsp-opt,symk,greedy --max-size 15 --timeout 120 \
+    --out "$tmp/baselines" &
 wait
-python3 benchmarks/merge.py "$out" "$tmp/default" "$tmp/baselines"
+va2pddl bench corridor --max-size 15 --planners naive-pruned --timeout 120 \
+    --out "$tmp/naive-pruned" &
+va2pddl bench corridor --task corridor-50 --task corridor-100 --task corridor-200 \
+    --planners greedy --timeout 300 --out "$tmp/greedy" &
+wait
+python3 benchmarks/merge.py "$out" "$tmp"/{default,baselines,naive-pruned,greedy}

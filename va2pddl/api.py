@@ -144,12 +144,14 @@ def explain(
     call_timeout: float | None = None,
     progress: Callable[[str], None] = lambda _m: None,
     mode: str = DEFAULT_MODE,
+    prune: bool | None = None,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
-    `mode` "naive" calls the one planner at every stage, with every virtual action, as the
-    paper does; "fast" (the default) plans stage 0 with a satisficing planner (any plan
-    will do) and prunes the semi virtual actions of relaxed-reachable atoms (reach.py).
+    `mode` "naive" calls the one planner at every stage, as the paper does; "fast" (the
+    default) plans stage 0 with a satisficing planner (any plan will do) and, under `auto`,
+    the virtual stages with fd-greedy. `prune` switches off the semi virtual actions of
+    relaxed-reachable atoms for a first try (reach.py); None: on in the fast mode only.
     """
     if mode not in MODES:
         raise Va2pddlError(f"unknown mode {mode!r}; expected one of: {', '.join(MODES)}")
@@ -170,6 +172,13 @@ def explain(
         sat = PLANNERS[SATISFICING]
         first = sat if not sat.lacks(features(task.domain.actions, task.problem.goal)) else None
     run = Orchestrator(
-        task, vset, p, timeout, call_timeout, progress, first=first, prune=mode == "fast"
+        task,
+        vset,
+        p,
+        timeout,
+        call_timeout,
+        progress,
+        first=first,
+        prune=(mode == "fast") if prune is None else prune,
     ).run()
     return explanation(run, task, vset)

@@ -265,10 +265,19 @@ def explain_cmd(
         Mode,
         typer.Option(
             "--mode",
-            help="fast: any plan at stage 0, prune relaxed-reachable semi virtual actions; "
+            help="fast: any plan at stage 0, fd-greedy under auto after it; "
             "naive: the one planner at every stage, as in the paper.",
         ),
     ] = Mode.fast,
+    prune: Annotated[
+        bool | None,
+        typer.Option(
+            "--prune/--no-prune",
+            help="First try stage 2 without the semi virtual actions of atoms that normal "
+            "actions reach when deletes are ignored; default: on in the fast mode.",
+            show_default=False,
+        ),
+    ] = None,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
@@ -284,6 +293,7 @@ def explain_cmd(
             call_timeout,
             progress=lambda m: err.print(escape(m)),
             mode=mode.value,
+            prune=prune,
         )
     except Va2pddlError as exc:
         _fail(exc)

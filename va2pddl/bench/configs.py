@@ -11,6 +11,7 @@ class Config:
     planner: str  # a name of `va2pddl engines`, or auto
     mode: str  # api.MODES: naive (the paper's stages as they are) or fast
     note: str
+    prune: bool | None = None  # None: the mode's default (on in the fast mode)
 
 
 CONFIGS: dict[str, Config] = {
@@ -34,8 +35,22 @@ CONFIGS: dict[str, Config] = {
             "default",
             "auto",
             "fast",
-            "va2pddl's default: lama-first at stage 0, then fd-greedy with the virtual "
+            "va2pddl's default: lama-first at stage 0, then fd-greedy with the semi virtual "
             "actions of relaxed-reachable atoms pruned",
+        ),
+        Config(
+            "fast-unpruned",
+            "auto",
+            "fast",
+            "the default without the pruning",
+            prune=False,
+        ),
+        Config(
+            "naive-pruned",
+            "fast-downward-opt",
+            "naive",
+            "naive, with the pruning",
+            prune=True,
         ),
     )
 }

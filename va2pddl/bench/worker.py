@@ -34,7 +34,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     try:
         cfg = configs.get(config)
         task = api.load(domain, problem)
-        e = api.explain(task, cfg.planner, timeout=timeout, mode=cfg.mode)
+        e = api.explain(task, cfg.planner, timeout=timeout, mode=cfg.mode, prune=cfg.prune)
     except Va2pddlError as err:
         return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}
     wall = time.perf_counter() - start
