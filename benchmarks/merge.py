@@ -1,5 +1,6 @@
 """Merge the results of several `va2pddl bench` runs into one folder: results.csv,
-results.json, the plots, summary.json and tables.md (used by benchmarks/run.sh)."""
+results.json, the plots, summary.json and tables.md (used by benchmarks/run.sh). A later
+folder's run of a task and configuration replaces an earlier one."""
 
 from __future__ import annotations
 
@@ -78,7 +79,12 @@ def tables(rows: list[Row]) -> str:
 
 
 def main(out: Path, *folders: Path) -> None:
-    rows = [Row(**r) for f in folders for r in json.loads((f / "results.json").read_text())]
+    # a later folder's run of the same task and configuration replaces an earlier one
+    merged: dict[tuple[str, str], Row] = {}
+    for f in folders:
+        for r in json.loads((f / "results.json").read_text()):
+            merged[(r["task"], r["config"])] = Row(**r)
+    rows = list(merged.values())
     write_results(rows, out)
     plot(rows, out, timeout=300)
     (out / "summary.json").write_text(json.dumps(summary(rows, 300), indent=1))

@@ -11,6 +11,7 @@ from va2pddl.engines import AUTO_ORDER, PLANNERS, planner
 from va2pddl.engines.solve import _status
 from va2pddl.errors import PlannerChoiceError
 from va2pddl.model import features
+from va2pddl.pddl import environment, to_up
 
 from .conftest import TEMPLATE_TASKS, load
 
@@ -113,3 +114,20 @@ def test_an_enhsp_proof_is_confirmed_and_a_disagreement_wins(monkeypatch):
     assert "enhsp-opt answered unsolvable, but fd-hmax answered solved" in outcome.reason
     answers["fd-hmax"] = Outcome("unsolvable", "fd-hmax", seconds=2.0)
     assert solve_module.solve(None, PLANNERS["enhsp-opt"], 10).status == "unsolvable"
+
+
+def test_validation_on_the_plans_part_of_the_problem_still_rejects_a_bad_plan():
+    from unified_planning.plans import SequentialPlan
+
+    from va2pddl.engines.solve import _relevant_part, _valid
+
+    task = load("rooms-solvable")
+    problem = to_up(task)
+    with environment().factory.OneshotPlanner(name="fast-downward") as engine:
+        plan = engine.solve(problem).plan
+    assert _valid(problem, plan)
+    part = _relevant_part(problem, plan)
+    assert {a.name for a in part.actions} <= {a.name for a in problem.actions}
+    assert len(part.explicit_initial_values) <= len(problem.explicit_initial_values)
+    assert not _valid(problem, SequentialPlan(plan.actions[1:]))  # first step gone
+    assert not _valid(problem, SequentialPlan(plan.actions[:-1]))  # goal not reached

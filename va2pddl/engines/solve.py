@@ -14,7 +14,7 @@ from unified_planning.engines import PlanGenerationResultStatus as S
 from unified_planning.model import Problem
 
 from ..errors import PlannerChoiceError
-from ..pddl import environment
+from ..pddl import SparseProblem, environment
 from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
 
 _UP_KIND = {
@@ -177,9 +177,40 @@ def _kill(engine) -> None:
 
 
 def _valid(problem: Problem, plan) -> bool:
-    """Replay the plan with UP's sequential plan validator."""
+    """Replay the plan with UP's sequential plan validator, on the part of the problem the
+    plan can read (see `_relevant_part`)."""
     with environment().factory.PlanValidator(name="sequential_plan_validator") as v:
-        return bool(v.validate(problem, plan).status.name == "VALID")
+        return bool(v.validate(_relevant_part(problem, plan), plan).status.name == "VALID")
+
+
+def _relevant_part(problem: Problem, plan) -> Problem:
+    """The problem with only the plan's own actions, and only the initial facts of the
+    fluents those actions and the goals mention.
+
+    A plan's validity depends on nothing else, and UP's validator copies the whole state at
+    every step: the pruning facts of the other virtual actions (ten thousand at 100 corridor
+    rooms) made it the largest part of va2pddl's own time.
+    """
+    env = environment()
+    used = list(dict.fromkeys(ai.action for ai in plan.actions))
+    exprs = list(problem.goals)
+    for a in used:
+        exprs += list(a.preconditions)
+        for e in a.effects:
+            exprs += [e.fluent, e.condition]
+    names = {f.fluent().name for x in exprs for f in env.free_vars_extractor.get(x)}
+    part = SparseProblem(problem.name, env)
+    for f in problem.fluents:
+        part.add_fluent(f, default_initial_value=False)
+    part.add_objects(problem.all_objects)
+    for a in used:
+        part.add_action(a)
+    for fluent, value in problem.explicit_initial_values.items():
+        if fluent.fluent().name in names:
+            part.set_initial_value(fluent, value)
+    for g in problem.goals:
+        part.add_goal(g)
+    return part
 
 
 def _status(up_status: S, has_plan: bool, log: str) -> tuple[str, str]:
