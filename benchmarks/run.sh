@@ -19,3 +19,5 @@ va2pddl bench corridor --task corridor-50 --task corridor-100 --task corridor-20
     --planners greedy --timeout 300 --out "$tmp/greedy" &
 wait
 python3 benchmarks/merge.py "$out" "$tmp"/{default,baselines,naive-pruned,greedy}
+# (the committed default rows up to 200 rooms are from a second default run, alone, after a
+# fix to validation; `--max-size 200 --planners default` and a merge reproduce it)
