@@ -3,6 +3,7 @@ and the accuracy table (correct runs per configuration and family)."""
 
 from __future__ import annotations
 
+import statistics
 from pathlib import Path
 
 from .run import Row
@@ -27,7 +28,10 @@ def plot(rows: list[Row], out: Path, timeout: float) -> list[Path]:
                 )
                 ok = [r for r in mine if r.correct]
                 bad = [r for r in mine if not r.correct]
-                line = ax.plot([r.size for r in ok], [r.wall for r in ok], "o-", label=config)
+                # several tasks of one size (the grids, by seed and flaw): their median
+                sizes = sorted({r.size for r in ok})
+                medians = [statistics.median(r.wall for r in ok if r.size == n) for n in sizes]
+                line = ax.plot(sizes, medians, "o-", label=config)
                 colour = line[0].get_color()
                 # a wrong or unfinished run is drawn hollow at the time it took
                 ax.plot([r.size for r in bad], [r.wall for r in bad], "x", color=colour)
@@ -36,7 +40,7 @@ def plot(rows: list[Row], out: Path, timeout: float) -> list[Path]:
             ax.set_xscale("log")
             ax.set_title(family)
             ax.set_xlabel("size (rooms)")
-            ax.set_ylabel("wall time (s); x: wrong or not finished")
+            ax.set_ylabel("wall time (s), median a size; x: wrong or unfinished")
             ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(out / "time_vs_size.png", dpi=110)
