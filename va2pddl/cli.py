@@ -17,6 +17,7 @@ from rich.table import Table
 from rich.text import Text
 
 from . import api, report
+from .bench.configs import CONFIGS as BENCH_CONFIGS
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
 from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
@@ -401,7 +402,7 @@ def bench_cmd(
         str,
         typer.Option(
             "--planners",
-            help="Comma-separated configurations (naive, enhsp-opt, symk, greedy, default) "
+            help=f"Comma-separated configurations ({', '.join(BENCH_CONFIGS)}) "
             "or planner names of `va2pddl engines` (run in the naive mode).",
         ),
     ] = "default,naive",
