@@ -13,9 +13,7 @@ pruning where a pruned call finds no plan, so that no explanation is lost to it.
 
 from __future__ import annotations
 
-import os
 import re
-import signal
 import subprocess
 import sys
 import tempfile
@@ -27,6 +25,7 @@ from unified_planning.exceptions import UPException
 from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
+from .engines.solve import kill_group
 from .model import Problem, Task
 from .pddl import to_up
 
@@ -84,6 +83,5 @@ def _run(cmd: list[str], timeout: float | None) -> bool:
     except subprocess.TimeoutExpired:
         return False
     finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+        kill_group(proc)
+        proc.wait()

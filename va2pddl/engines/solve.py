@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
 import tempfile
 import time
 from collections.abc import Iterator
@@ -169,7 +170,13 @@ def _private_cwd() -> Iterator[None]:
 def _kill(engine) -> None:
     """Kill the planner's process group (UP starts it in its own session)."""
     proc = getattr(engine, "_process", None)
-    if proc is not None and proc.poll() is None:
+    if proc is not None:
+        kill_group(proc)
+
+
+def kill_group(proc: subprocess.Popen) -> None:
+    """SIGKILL to a running process started with `start_new_session`, and its children."""
+    if proc.poll() is None:
         try:
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
