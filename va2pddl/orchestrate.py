@@ -21,6 +21,9 @@ from .virtual import VirtualSet, disable, ground_effect
 
 Goal = tuple[Atom | Not, ...]
 
+#: the goal recorded for the relaxed-reachability run of `prune` (no planner call)
+REACHABILITY = "(relaxed reachability)"
+
 #: the goal-list loop stops after this many subgoals without a verdict
 MAX_GOALS = 50
 
@@ -231,7 +234,7 @@ class Orchestrator:
             start = time.perf_counter()
             reach, inside = relaxed_reachable(self.task, self._remaining())
             seconds = round(time.perf_counter() - start, 3)
-            call = Call(stage.number, "(relaxed reachability)", "done", seconds, round(inside, 3))
+            call = Call(stage.number, REACHABILITY, "done", seconds, round(inside, 3))
             self.calls.append(call)
             if reach is None:
                 self._pruned = (self.task, self.virtual.all)
@@ -248,9 +251,7 @@ class Orchestrator:
         shown = show_goal(goal) + (" [pruned]" if pruned else "")
         planner = self.first if stage.number == 0 and self.first is not None else self.planner
         if limit is not None and limit <= 0:
-            outcome = Outcome(
-                "timeout", self.planner.name, reason="the total time limit was reached"
-            )
+            outcome = Outcome("timeout", planner.name, reason="the total time limit was reached")
         else:
             self.progress(
                 f"  planning for {shown} with {planner.name} ({len(actions)} action schemas)"

@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..orchestrate import REACHABILITY
 from . import configs
 
 
@@ -52,7 +53,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "wall": wall,
         "startup": startup,
         "planner_seconds": planner,
-        "calls": sum(1 for c in e.calls if not c.goal.startswith("(")),
+        "calls": sum(1 for c in e.calls if c.goal != REACHABILITY),
         "mentions": mentions,
     }
 
