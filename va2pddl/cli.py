@@ -245,7 +245,8 @@ def virtual_cmd(
 
 def _inferred(task, action) -> dict[str, str] | None:
     """How each parameter's requirement was found, for a task read from PDDL."""
-    p = task.domain.by_name.get(action.name.split("_", 2)[2])
+    ((atom, _),) = action.literal_effects()  # a virtual action has one effect
+    p = task.domain.by_name.get(atom.pred)
     return dict(zip(p.params, p.inferred, strict=True)) if p is not None and p.inferred else None
 
 

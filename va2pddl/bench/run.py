@@ -61,6 +61,7 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True, text=True
     )
     live.add(proc)
+    errors = ""
     try:
         out, errors = proc.communicate(timeout=timeout + GRACE)
         result = json.loads(out.strip().splitlines()[-1]) if out.strip() else {}
@@ -70,7 +71,7 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
     finally:
         live.discard(proc)
     if not result:
-        last = (errors or "").strip().splitlines()[-1:] if "errors" in locals() else []
+        last = (errors or "").strip().splitlines()[-1:]
         why = f"the worker exited with {proc.returncode}" + (f": {last[0]}" if last else "")
         result = {"status": "error", "reason": why}
     wall = result.get("wall", time.perf_counter() - start)
