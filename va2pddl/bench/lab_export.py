@@ -36,6 +36,9 @@ from lab.experiment import Experiment
 from lab.parser import Parser
 from lab.reports import Report
 
+from va2pddl.bench.run import correct
+from va2pddl.bench.suite import BenchTask
+
 HERE = Path(__file__).resolve().parent
 MATRIX = json.loads((HERE / "matrix.json").read_text())
 PYTHON = os.environ.get("VA2PDDL_PYTHON", MATRIX["python"])
@@ -57,12 +60,12 @@ def parse_worker(content, props):
     for key in ("status", "stage", "wall", "planner_seconds", "calls", "peak_mb", "startup"):
         if key in result:
             props[key] = result[key]
-    mentions = result.get("mentions", "")
     static = json.loads(Path("static-properties").read_text())  # the run's own properties
-    props["correct"] = int(
-        result.get("status") == static["expected"]
-        and all(name in mentions for name in static["names"])
+    task = BenchTask(
+        static["problem"], static["domain"], static["size"], "", "",
+        static["expected"], tuple(static["names"]),
     )
+    props["correct"] = int(correct(task, result))  # the runner's own test of the truth
 
 
 exp = Experiment(path=str(HERE / "data"), environment=environment())
