@@ -12,7 +12,7 @@ from .engines.plan_file import read_plan
 from .errors import Va2pddlError, read_source
 from .explain import Explanation, explanation
 from .model import SEMI, Task, build, features
-from .orchestrate import Orchestrator, plan_verdict
+from .orchestrate import MAX_CHECKS, Caller, Solver, confirm, orchestrate, plan_verdict
 from .pddl import to_up, write_pddl
 from .pddl.read import is_pddl, read_pddl
 from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virtual_actions
@@ -119,11 +119,16 @@ def explain_plan(
     plan_file: str | Path,
     max_steps: int | None = None,
     no_virtual: tuple[str, ...] = (),
+    confirm_calls: bool = False,
+    timeout: float | None = None,
+    progress: Callable[[str], None] = lambda _m: None,
+    solver: Solver = solve,
 ) -> Explanation:
     """Explain a plan another planner found on `compile --virtual all` output (Sec. 5.2).
 
     `task` is the original task, or the compiled one: virtual operators in its domain are
-    recognised by their names and used as they are.
+    recognised by their names and used as they are. The plan alone shows a candidate
+    verdict; `confirm_calls` makes the stage calls it rests on with the default planners.
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give the problem file too")
@@ -132,7 +137,33 @@ def explain_plan(
     problem = to_up(task, task.domain.actions + vset.all)
     steps = read_plan(plan_file, problem)
     run = plan_verdict(task, vset, steps, f"plan file {Path(plan_file).name}")
+    if confirm_calls:
+        first, p = _planners(task, vset, DEFAULT_PLANNER, DEFAULT_MODE)
+        caller = Caller(task, vset, solver, p, first, timeout, progress=progress)
+        run = confirm(caller, run)
     return explanation(run, task, vset)
+
+
+def _planners(task: Task, vset: VirtualSet, planner_name: str, mode: str):
+    """The planners of stage 0 and of the stages with virtual actions (README, "Modes").
+
+    A planner named by the user is the one used at every stage. Under `auto`, the fast
+    mode takes lama-first for stage 0 (any plan will do) and fd-greedy after it, and the
+    naive mode the first cost-optimal planner that handles the task, at every stage.
+    """
+    if mode not in MODES:
+        raise Va2pddlError(f"unknown mode {mode!r}; expected one of: {', '.join(MODES)}")
+    assert task.problem is not None
+    normal = features(task.domain.actions, task.problem.goal)
+    needed = features(task.domain.actions + vset.all, task.problem.goal)
+    if planner_name != DEFAULT_PLANNER:
+        p = planner(planner_name, needed)
+        return p, p
+    if mode == "naive":
+        p = planner(DEFAULT_PLANNER, needed)
+        return p, p
+    sat = PLANNERS[SATISFICING]
+    return (None if sat.lacks(normal) else sat), planner(FAST_PLANNER, needed)
 
 
 def explain(
@@ -145,40 +176,33 @@ def explain(
     progress: Callable[[str], None] = lambda _m: None,
     mode: str = DEFAULT_MODE,
     prune: bool | None = None,
+    max_checks: int = MAX_CHECKS,
+    solver: Solver = solve,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
-    `mode` "naive" calls the one planner at every stage, as the paper does; "fast" (the
-    default) plans stage 0 with a satisficing planner (any plan will do) and, under `auto`,
-    the virtual stages with fd-greedy. `prune` switches off the semi virtual actions of
-    relaxed-reachable atoms for a first try (reach.py); None: on in the fast mode only.
+    `mode` "naive" runs the stages as the paper does; "fast" (the default) plans stage 0
+    with a satisficing planner and the virtual stages with fd-greedy under `auto`, and
+    re-checks what fd-greedy's plans claim (`max_checks` extra calls at most). `prune`
+    switches off the semi virtual actions of relaxed-reachable atoms for a first try
+    (reach.py); None: on in the fast mode only.
     """
-    if mode not in MODES:
-        raise Va2pddlError(f"unknown mode {mode!r}; expected one of: {', '.join(MODES)}")
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
+    if max_checks < 0:
+        raise Va2pddlError(f"--max-checks must be at least 0, got {max_checks}")
     vset = virtual(task, max_steps, no_virtual)
-    needed = features(task.domain.actions + vset.all, task.problem.goal)
-    if mode == "fast" and planner_name == DEFAULT_PLANNER:
-        planner_name = FAST_PLANNER
-    p = planner(planner_name, needed)
-    if not p.optimal and mode == "naive":
-        progress(
-            f"warning: {p.name} does not minimise cost, so it may use more virtual "
-            f"actions than needed"
-        )
-    first = None
-    if mode == "fast":
-        sat = PLANNERS[SATISFICING]
-        first = sat if not sat.lacks(features(task.domain.actions, task.problem.goal)) else None
-    run = Orchestrator(
+    first, p = _planners(task, vset, planner_name, mode)
+    caller = Caller(
         task,
         vset,
+        solver,
         p,
+        first,
         timeout,
         call_timeout,
         progress,
-        first=first,
         prune=(mode == "fast") if prune is None else prune,
-    ).run()
-    return explanation(run, task, vset)
+        max_checks=max_checks,
+    )
+    return explanation(orchestrate(caller), task, vset)

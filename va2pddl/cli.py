@@ -23,6 +23,7 @@ from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
 from .explain import Explanation
 from .model import FULL, SEMI, features
+from .orchestrate import MAX_CHECKS
 from .pddl.write import write_atomically
 
 app = typer.Typer(
@@ -267,8 +268,9 @@ def explain_cmd(
         Mode,
         typer.Option(
             "--mode",
-            help="fast: any plan at stage 0, fd-greedy under auto after it; "
-            "naive: the one planner at every stage, as in the paper.",
+            help="fast: under auto, lama-first at stage 0 and fd-greedy after it, its plans "
+            "re-checked, with pruning; naive: the paper's method, one cost-optimal planner "
+            "at every stage. A --planner given is used at every stage in either mode.",
         ),
     ] = Mode.fast,
     prune: Annotated[
@@ -280,6 +282,16 @@ def explain_cmd(
             show_default=False,
         ),
     ] = None,
+    max_checks: Annotated[
+        int,
+        typer.Option(
+            "--max-checks",
+            min=0,
+            help="Extra planner calls a run may spend re-checking plans of a planner that "
+            "does not minimise cost (dropping needless virtual steps; stage 2 without full "
+            "virtual actions).",
+        ),
+    ] = MAX_CHECKS,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
@@ -296,6 +308,7 @@ def explain_cmd(
             progress=lambda m: err.print(escape(m)),
             mode=mode.value,
             prune=prune,
+            max_checks=max_checks,
         )
     except Va2pddlError as exc:
         _fail(exc)
@@ -337,17 +350,35 @@ def explain_plan_cmd(
     ],
     no_virtual: NoVirtualOpt = None,
     max_steps: MaxStepsOpt = None,
+    confirm: Annotated[
+        bool,
+        typer.Option(
+            "--confirm",
+            help="Make the stage calls the plan's verdict rests on (stage 0, and stage 1 "
+            "for semi steps) with the default planners, and reduce its virtual steps.",
+        ),
+    ] = False,
+    timeout: TimeoutOpt = None,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
     """Explain a plan that any planner found on `compile --virtual all` output.
 
     DOMAIN and PROBLEM are the original task or the compiled files; give the same
-    --no-virtual and --max-steps as to `compile`.
+    --no-virtual and --max-steps as to `compile`. Without --confirm, the report says what
+    the plan alone shows: a candidate verdict.
     """
     try:
         task = _load(domain, problem)
-        e = api.explain_plan(task, plan_file, max_steps, tuple(no_virtual or ()))
+        e = api.explain_plan(
+            task,
+            plan_file,
+            max_steps,
+            tuple(no_virtual or ()),
+            confirm,
+            timeout,
+            progress=lambda m: err.print(escape(m)),
+        )
     except Va2pddlError as exc:
         _fail(exc)
     _report(e, fmt, output)
@@ -387,7 +418,15 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
     out.print(table)
     for p in entries:
         out.print(f"  {p.name}: {p.note}" + ("" if p.verified else " (unverified)"))
-    out.print(f"  auto (the default): the first of {', '.join(AUTO_ORDER)} that fits the task")
+    out.print(
+        f"  auto (the default): for `plan` and `explain --mode naive`, the first of "
+        f"{', '.join(AUTO_ORDER)} that fits the task, at every stage; for `explain` "
+        f"(--mode fast), {api.SATISFICING} at stage 0 and {api.FAST_PLANNER} after it"
+    )
+    out.print(
+        "  a planner that ignores costs may plan stage 0 only: explain refuses it at the "
+        "stages with virtual actions"
+    )
     if needed is not None:
         shown = ", ".join(_SHORT[f] for f in FEATURES if f in needed)
         out.print(f"the task needs: {shown}")

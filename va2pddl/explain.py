@@ -1,16 +1,20 @@
-"""explanation(run) -> Explanation: the stages' findings in the paper's terms (Sec. 5.2).
+"""explanation(run) -> Explanation: the stages' findings in the paper's terms (Sec. 5.2),
+in words that fit any domain.
 
-Only mapped-back plans reach this module: steps carry the DSL's names.
+Only mapped-back plans reach this module: steps carry the DSL's names. Each ground atom of
+a cause is said once; variables are written `?x`, never like objects.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import asdict, dataclass
 
 from .dsl.syntax import Atom, Not
 from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
-from .orchestrate import Call, Goal, Run, show_goal
+from .orchestrate import Call, Goal, Run, Why, show_goal
+from .static_check import show
 from .virtual import VirtualSet, ground_effect
 
 STATUSES = (
@@ -34,22 +38,36 @@ class PlanStep(Step):
 class Explanation:
     status: str
     stage: int
-    planner: str
+    planner: str  # the planner of the deciding call
     plan: tuple[PlanStep, ...] | None
     goal_list: tuple[str, ...]
     ring: tuple[str, ...] | None
     static_unmet: tuple[str, ...]
     calls: tuple[Call, ...]
     text: str
-    limited: bool = False  # unexplained because of a time limit or an incomplete search
-    failed: bool = False  # unexplained because the planner failed
+    why: Why | None = None  # why it is unexplained
+    confirmed: bool = True
+    optimal: bool | None = None
+    minimal: bool | None = None
+    notes: tuple[str, ...] = ()
+    unknown: tuple[str, ...] = ()  # achievers whose static check did not finish
+
+    @property
+    def limited(self) -> bool:
+        """Unexplained because of a time limit or an incomplete search."""
+        return self.why in (Why.TIMEOUT, Why.INCOMPLETE)
+
+    @property
+    def failed(self) -> bool:
+        """Unexplained because a planner failed."""
+        return self.why is Why.PLANNER_ERROR
 
     @property
     def virtual_steps(self) -> tuple[PlanStep, ...]:
         return tuple(s for s in self.plan or () if s.kind != NORMAL)
 
     def to_dict(self) -> dict:
-        """The JSON report: exactly the documented keys."""
+        """The JSON report: exactly the documented keys (README, "The JSON report")."""
 
         def steps(ss):
             return [{"action": s.action, "args": list(s.args), "kind": s.kind} for s in ss]
@@ -58,11 +76,17 @@ class Explanation:
             "status": self.status,
             "stage": self.stage,
             "planner": self.planner,
+            "confirmed": self.confirmed,
+            "optimal": self.optimal,
+            "minimal": self.minimal,
             "plan": None if self.plan is None else steps(self.plan),
             "virtual_steps": steps(self.virtual_steps),
             "goal_list": list(self.goal_list),
             "ring": None if self.ring is None else list(self.ring),
             "static_unmet": list(self.static_unmet),
+            "unknown_achievers": list(self.unknown),
+            "reason": None if self.why is None else self.why.value,
+            "notes": list(self.notes),
             "calls": [asdict(c) for c in self.calls],
             "text": self.text,
         }
@@ -77,9 +101,10 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
             PlanStep(s.action, s.args, virtual[s.action].kind if s.action in virtual else NORMAL)
             for s in run.plan
         )
-    unmet = tuple(dict.fromkeys(str(a) for f in run.findings for a in f.unmet))
+    unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
     costs = {a.name: a.cost for a in task.domain.actions + vset.all}
-    lines = _text(run, plan or (), virtual, costs)
+    lines = _text(run, plan or (), vset, costs)
+    lines.append(trust(run))
     return Explanation(
         run.verdict,
         run.stage,
@@ -90,8 +115,12 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         unmet,
         run.calls,
         "\n".join(lines),
-        run.limited,
-        run.verdict == "unexplained" and not run.limited and "error" in run.reason,
+        run.why,
+        run.confirmed,
+        run.optimal,
+        run.minimal,
+        run.notes,
+        run.unknown,
     )
 
 
@@ -100,29 +129,42 @@ def spaced(lit: Atom | Not | str) -> str:
     return str(lit).replace(",", ", ")
 
 
-def _text(run: Run, plan, virtual, costs) -> list[str]:
+def trust(run: Run) -> str:
+    """One line: is the verdict confirmed, is its plan cost-optimal, are its virtual steps
+    minimal."""
+    parts = ["confirmed" if run.confirmed else "NOT confirmed"]
+    if run.optimal is not None:
+        parts.append(
+            "plan cost-optimal"
+            if run.optimal
+            else f"plan not cost-optimal ({run.planner} does not minimise cost)"
+        )
+    if run.minimal is not None:
+        parts.append("virtual steps minimal" if run.minimal else "virtual steps may not be minimal")
+    return "trust: " + "; ".join(parts)
+
+
+def _text(run: Run, plan, vset: VirtualSet, costs) -> list[str]:
     if run.verdict == "solved":
         cost = sum(costs[s.action] for s in plan) if plan else 0
         n = len(run.plan or ())
         return [f"solved at stage 0 with normal actions only: {n} steps, cost {cost}"]
     if run.verdict == "unexplained":
-        return [f"no explanation: {run.reason}"]
+        return [f"no explanation: {run.reason}"] + [f"note: {n}" for n in run.notes]
     lines: list[str] = []
-    full = [s for s in plan if s.kind == FULL]
+    full = _once(s for s in plan if s.kind == FULL)
     if full:
         lines.append(
             "lack of action:"
             if run.verdict == "lack_of_action"
             else "lack of action and a layout problem:"
         )
-        for s in full:
-            lit = ground_effect(virtual[s.action], s.args)
+        for s, times in full:
+            lit = ground_effect(vset.by_name[s.action], s.args)
             truth = "false" if isinstance(lit, Not) else "true"
             atom = lit.atom if isinstance(lit, Not) else lit
-            lines.append(
-                f"  no action can make {spaced(atom)} {truth}: "
-                f"the domain lacks it or the robot cannot do it"
-            )
+            need = "1 step of the plan needs it" if times == 1 else f"{times} steps need it"
+            lines.append(f"  no action makes {spaced(atom)} {truth} ({need})")
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
     if run.verdict == "static_unmet":
@@ -131,21 +173,34 @@ def _text(run: Run, plan, virtual, costs) -> list[str]:
     if run.goal_list and run.verdict != "lack_of_action":
         chain = " -> ".join(show_goal(g) for g in run.goal_list)
         lines.append(f"goal list: {spaced(chain)}")
-    semi = [s for s in plan if s.kind == SEMI]
+    semi = _once(s for s in plan if s.kind == SEMI)
     if semi:
         lines.append(
-            "semi virtual steps (an action exists, but the world stops it): "
-            + ", ".join(str(s) for s in semi)
+            "semi virtual steps (an action has the effect, but the plan could not reach a "
+            "state where it applies): "
+            + ", ".join(spaced(str(s)) + (f" (x{n})" if n > 1 else "") for s, n in semi)
         )
+    lines += [f"note: {n}" for n in run.notes]
+    if run.unknown:
+        lines.append("the static check did not finish for: " + ", ".join(map(spaced, run.unknown)))
     return lines
 
 
+def _once(steps) -> list[tuple[PlanStep, int]]:
+    """Each ground step once, in plan order, with how often the plan takes it."""
+    counts = Counter(steps)
+    return list(counts.items())
+
+
 def _static(run: Run) -> list[str]:
-    """Case 3's sentence: the robot cannot do A because S does not hold, but it needs L."""
+    """Case 3's sentence, for any domain: A cannot be done because S does not hold, yet
+    the plan needs L for B."""
     lines = []
     for f in run.findings:
-        atoms = " and ".join(spaced(a) for a in f.unmet) or "its static preconditions"
+        atoms = " and ".join(spaced(show(a)) for a in f.unmet) or "its static preconditions"
         verb = "does" if len(f.unmet) == 1 else "do"
+        free = ", ".join(f"?{v.lstrip('?')}" for v in f.open)
+        some = f" for any {free}" if free else ""
         if f.virtual:
             lines.append(
                 f"(not even the virtual action {spaced(f.achiever)} can make "
@@ -153,13 +208,13 @@ def _static(run: Run) -> list[str]:
             )
         elif f.needed_by is not None:
             lines.append(
-                f"the robot cannot {spaced(f.achiever)} because {atoms} {verb} not "
-                f"hold, but it needs {spaced(f.needed)} to {spaced(f.needed_by)}"
+                f"{spaced(f.achiever)} cannot be done{some} because {atoms} {verb} not "
+                f"hold, yet {spaced(f.needed)} is needed for {spaced(f.needed_by)}"
             )
         else:
             lines.append(
-                f"the robot cannot {spaced(f.achiever)} to make {spaced(f.needed)} "
-                f"because {atoms} {verb} not hold"
+                f"{spaced(f.achiever)} cannot be done{some} because {atoms} {verb} not "
+                f"hold, yet the goal needs {spaced(f.needed)}"
             )
     return lines
 
@@ -171,9 +226,11 @@ def _layout(run: Run) -> list[str]:
         return ["layout problem, a ring of needs:", f"  {needs} needs {ring[0]} again"]
     if run.reached_alone is not None:
         g: Goal = run.reached_alone
+        parent = run.goal_list[-2] if len(run.goal_list) > 1 else None
+        where = f"the plan for {spaced(show_goal(parent))}" if parent else "the plan"
         return [
             "layout problem:",
-            f"  {spaced(show_goal(g))} can be reached on its own, but not where the "
-            f"plan one level up needs it",
+            f"  {spaced(show_goal(g))} can be reached with the normal actions alone, but "
+            f"not in the state where {where} needs it",
         ]
-    return ["layout problem:", f"  {spaced(run.reason)}"] if run.reason else ["layout problem"]
+    return ["layout problem"]

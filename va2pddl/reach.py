@@ -25,7 +25,7 @@ from unified_planning.exceptions import UPException
 from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
-from .engines.solve import kill_group
+from .engines.up_inside import kill_group
 from .model import Problem, Task
 from .pddl import to_up
 

@@ -36,8 +36,10 @@ def as_text(e: Explanation) -> str:
         for i, s in enumerate(e.plan, 1):
             step = f"{i:4}. {escape(str(s))}"
             lines.append(step if s.kind == NORMAL else f"[yellow]{step}{_mark(s)}[/]")
+    checks = sum(c.purpose in ("minimise", "recheck", "confirm") for c in e.calls)
     lines.append(
-        f"planner calls: {len(e.calls)}, {sum(c.seconds for c in e.calls):.2f} s in the planner"
+        f"planner calls: {len(e.calls)} ({checks} of them re-checks), "
+        f"{sum(c.seconds for c in e.calls):.2f} s"
     )
     return "\n".join(lines)
 
@@ -66,8 +68,12 @@ def as_markdown(e: Explanation) -> str:
         "",
         "### Planner calls",
         "",
-        "| stage | goal | status | seconds |",
-        "| ---: | --- | --- | ---: |",
+        "| stage | goal | purpose | planner | status | seconds |",
+        "| ---: | --- | --- | --- | --- | ---: |",
     ]
-    out += [f"| {c.stage} | `{c.goal}` | {c.status} | {c.seconds:.2f} |" for c in e.calls]
+    out += [
+        f"| {c.stage} | `{c.goal}` | {c.purpose} | {c.planner or '-'} | {c.status} | "
+        f"{c.seconds:.2f} |"
+        for c in e.calls
+    ]
     return "\n".join(out) + "\n"

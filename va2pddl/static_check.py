@@ -18,24 +18,44 @@ from .virtual import DISABLED_PREFIX
 
 Binding = dict[str, str]
 
-#: groundings of one achiever's static part examined at most (the rest are not needed to
-#: find an atom that none meets)
-MAX_BINDINGS = 2000
+#: bindings the whole check may examine (a join step each); past it, the achiever being
+#: examined is reported as unknown, never as blocked. The largest task at hand, the
+#: 200-room corridor, needs far fewer (see the issue note of issue 9).
+MAX_BINDINGS = 1_000_000
+
+
+class _OutOfBudget(Exception):
+    """The check examined MAX_BINDINGS bindings."""
 
 
 @dataclass(frozen=True)
 class Finding:
     """An achiever whose static preconditions cannot be met, and what it was needed for."""
 
-    unmet: tuple[Atom, ...]  # with the known constants filled in
-    achiever: str  # the achiever, e.g. pickup(key14,G,L,R)
-    needed: str  # the literal it would achieve, e.g. isHeld(key14,G)
+    unmet: tuple[Atom, ...]  # with the known constants filled in; the rest stay variables
+    achiever: str  # the achiever, variables marked: pickup(key14,?G,?L,?R)
+    needed: str  # the literal it would achieve, e.g. isHeld(key14,?G)
     needed_by: str | None  # the goal-related action that needs it, e.g. openDoor(door14,...)
     virtual: bool = False  # the achiever is a virtual action
+    open: tuple[str, ...] = ()  # the achiever's parameters that no binding fixes
 
 
-def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...]) -> list[Finding]:
-    """The static preconditions that block every way to `goal` (empty: none found)."""
+@dataclass(frozen=True)
+class Result:
+    """The findings, and the achievers whose check did not finish (never called blocked)."""
+
+    findings: tuple[Finding, ...]
+    unknown: tuple[str, ...] = ()
+
+
+def show(atom: Atom) -> str:
+    """An atom with its variables marked: `destin(p0,?f)` means "for no object f"."""
+    args = (f"?{t.name.lstrip('?')}" if isinstance(t, Var) else t.name for t in atom.args)
+    return f"{atom.pred}({','.join(args)})"
+
+
+def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...]) -> Result:
+    """The static preconditions that block every way to `goal` (no findings: none found)."""
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static}
     facts: dict[str, set[tuple[str, ...]]] = defaultdict(set)
@@ -46,8 +66,10 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
         facts,
         actions,
         frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init),
+        task.objects,
     )
     open_goals = [g for g in goal if not ctx.holds(g, {})]
+    unknown: list[str] = []
     # The goal-related actions first.
     first: list[Finding] = []
     possible: list[tuple[Action, list[Binding], Atom | Not]] = []
@@ -55,13 +77,18 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
         for a, theta in ctx.achievers(g, {}):
             if ctx.switched_off(a, theta):
                 continue  # the goal-list loop disabled it for this goal: no static cause
-            groundings = list(ctx.groundings(a, theta))
+            try:
+                groundings = list(ctx.groundings(a, theta))
+            except _OutOfBudget:
+                unknown.append(_show(a, theta))
+                continue
             if groundings:
                 possible.append((a, groundings, g))
             else:
                 first.append(ctx.finding(a, theta, g, None))
-        if not any(p[2] == g for p in possible) and any(f.needed == _lit(g, {}) for f in first):
-            return first
+        stuck = any(f.needed == _lit(g, {}) for f in first)
+        if not any(p[2] == g for p in possible) and stuck and not unknown:
+            return Result(tuple(first))
     # Then the achievers of their dynamic preconditions.
     second: list[Finding] = []
     for a, groundings, _ in possible:
@@ -74,7 +101,12 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
                 achievers = [
                     (b, t) for b, t in ctx.achievers(pre, theta) if not ctx.switched_off(b, t)
                 ]
-                if any(next(ctx.groundings(b, t), None) is not None for b, t in achievers):
+                try:
+                    met = any(next(ctx.groundings(b, t), None) is not None for b, t in achievers)
+                except _OutOfBudget:
+                    unknown.append(_show(a, theta))
+                    met = True  # not known to be blocked: claim nothing
+                if met:
                     blocked = []
                     break
                 needed = _lit(pre, theta)
@@ -87,20 +119,27 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
     unique: dict[tuple, Finding] = {}
     for finding in first + second:
         unique.setdefault((finding.unmet, finding.achiever, finding.needed), finding)
-    return list(unique.values())
+    return Result(tuple(unique.values()), tuple(dict.fromkeys(unknown)))
 
 
 class _Context:
-    def __init__(self, statics, facts, actions, init):
+    def __init__(self, statics, facts, actions, init, objects):
         self.statics, self.facts, self.actions, self.init = statics, facts, actions, init
+        self.objects = objects
+        self.spent = 0
 
     def holds(self, lit: Atom | Not, theta: Binding) -> bool:
-        """True when the literal holds initially for every value of its unbound variables."""
+        """True when the literal holds initially for some value of its unbound variables:
+        a variable that the bindings leave open (the hand G of isHeld(key14, G)) asks
+        whether some object makes it hold."""
         atom = lit.atom if isinstance(lit, Not) else lit
         args = [_value(t, theta) for t in atom.args]
-        if any(a is None for a in args):
-            return False
-        return ((atom.pred, tuple(args)) in self.init) != isinstance(lit, Not)
+        if all(a is not None for a in args):
+            return ((atom.pred, tuple(args)) in self.init) != isinstance(lit, Not)
+        matches = sum(_matches(atom, row, theta) for row in self.facts.get(atom.pred, ()))
+        if isinstance(lit, Not):  # some grounding of the open variables is no fact
+            return matches < len(self.objects) ** sum(a is None for a in args)
+        return matches > 0
 
     def achievers(self, lit: Atom | Not, theta: Binding) -> Iterator[tuple[Action, Binding]]:
         """Each action with an effect that unifies with `lit` under theta, and its binding."""
@@ -116,7 +155,6 @@ class _Context:
 
     def groundings(self, a: Action, theta: Binding) -> Iterator[Binding]:
         """Bindings that meet the static part of a's precondition (some DNF case of it)."""
-        count = 0
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [lit for lit in case if isinstance(lit, Atom) and lit.pred in self.statics]
             negated = [
@@ -126,9 +164,6 @@ class _Context:
                 if any(self._is_fact(x, b) for x in negated):
                     continue  # e.g. a grounding switched off by va_disabled_*
                 yield b
-                count += 1
-                if count >= MAX_BINDINGS:
-                    return
 
     def switched_off(self, a: Action, theta: Binding) -> bool:
         """True when theta grounds `a` where a `va_disabled_*` fact switches it off."""
@@ -149,6 +184,9 @@ class _Context:
             return
         first, rest = atoms[0], atoms[1:]
         for row in self.facts.get(first.pred, ()):
+            self.spent += 1
+            if self.spent > MAX_BINDINGS:
+                raise _OutOfBudget
             b = dict(theta)
             if all(_unify(t, v, b) for t, v in zip(first.args, row, strict=True)):
                 yield from self._join(rest, b)
@@ -161,7 +199,10 @@ class _Context:
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             alone = [x for x in atoms if next(self._join([x], dict(theta)), None) is None]
             unmet += [_fill(x, theta) for x in (alone or atoms) if _fill(x, theta) not in unmet]
-        return Finding(tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by, a.kind != NORMAL)
+        free = tuple(p for p in a.params if p not in theta)
+        return Finding(
+            tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by, a.kind != NORMAL, free
+        )
 
 
 def _precondition_with_conditions(a: Action):
@@ -179,6 +220,11 @@ def _dynamic_preconditions(a: Action, statics: set[str]) -> list[Atom]:
         common = atoms if common is None else common & atoms
     order = [x for x in (cases[0] if cases else ()) if isinstance(x, Atom)]
     return [x for x in order if common and x in common]
+
+
+def _matches(atom: Atom, row: tuple[str, ...], theta: Binding) -> bool:
+    b = dict(theta)
+    return all(_unify(t, v, b) for t, v in zip(atom.args, row, strict=True))
 
 
 def _value(t, theta: Binding) -> str | None:
@@ -207,10 +253,10 @@ def _fill(atom: Atom, theta: Binding) -> Atom:
 
 
 def _show(a: Action, theta: Binding) -> str:
-    return f"{a.name}({','.join(theta.get(p, p) for p in a.params)})"
+    return show(_fill(Atom(a.name, tuple(Var(p) for p in a.params)), theta))
 
 
 def _lit(lit: Atom | Not, theta: Binding) -> str:
     atom = lit.atom if isinstance(lit, Not) else lit
-    text = str(_fill(atom, theta))
+    text = show(_fill(atom, theta))
     return f"not {text}" if isinstance(lit, Not) else text

@@ -7,9 +7,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from functools import cached_property
 
-from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When, conjuncts
+from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, conjuncts
 from .errors import Va2pddlError
-from .model import FULL, SEMI, Action, Domain, Predicate, Problem, Task
+from .model import FULL, SEMI, Action, Domain, Predicate, Problem, Target, Task
 
 #: the step bound N when --max-steps is not given: max(MIN_STEPS, STEPS_PER_OBJECT * objects)
 MIN_STEPS = 100
@@ -17,6 +17,12 @@ STEPS_PER_OBJECT = 4
 
 #: prefix of the static predicate that switches ground virtual actions off (Sec. 5.1 step 2)
 DISABLED_PREFIX = "va_disabled_"
+#: prefix of the static predicate that lists the only groundings left on (`allow_only`)
+ALLOWED_PREFIX = "va_allowed_"
+RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX)
+
+#: a ground virtual action: its name and arguments
+Ground = tuple[str, tuple[str, ...]]
 
 
 def default_max_steps(objects: int) -> int:
@@ -64,11 +70,11 @@ def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ())
         )
     if max_steps < 1:
         raise Va2pddlError(f"--max-steps must be at least 1, got {max_steps}")
-    reserved = next((p for p in domain.predicates if p.name.startswith(DISABLED_PREFIX)), None)
+    reserved = next((p for p in domain.predicates if p.name.startswith(RESERVED)), None)
     if reserved is not None:
         raise Va2pddlError(
-            f"predicate {reserved.name}: the prefix {DISABLED_PREFIX} is reserved by va2pddl; "
-            f"rename it",
+            f"predicate {reserved.name}: the prefixes {' and '.join(RESERVED)} are reserved "
+            f"by va2pddl; rename it",
             reserved.span,
         )
     produced = {
@@ -109,7 +115,8 @@ def split_virtual(task: Task) -> tuple[Task, VirtualSet | None]:
         kind, _, rest = a.name.partition("_")
         polarity, _, pred = rest.partition("_")
         if kind in found and polarity in ("e", "d") and pred.lower() in dynamic:
-            found[kind].append(replace(a, kind=kind))
+            ((atom, positive),) = a.literal_effects()
+            found[kind].append(replace(a, kind=kind, target=Target(atom.pred, positive)))
         else:
             normal.append(a)
     if not found[FULL] and not found[SEMI]:
@@ -131,26 +138,20 @@ def _virtual(p: Predicate, positive: bool, kind: str, cost: int) -> Action:
     effect: Add | Del = Add(head) if positive else Del(head)
     name = f"{kind}_{'e' if positive else 'd'}_{p.name}"
     pre = And((*conjuncts(p.requirement), guard))  # R may be empty (`true`) in PDDL input
-    return Action(name, p.params, pre, (effect,), cost, kind, p.span)
-
-
-def effect_literal(action: Action) -> Atom | Not:
-    """The one effect of a virtual action, as a goal literal."""
-    (e,) = action.effects
-    if isinstance(e, When):
-        raise TypeError(f"{action.name} is no virtual action")
-    return e.atom if isinstance(e, Add) else Not(e.atom)
+    return Action(name, p.params, pre, (effect,), cost, kind, p.span, Target(p.name, positive))
 
 
 def ground_effect(action: Action, args: tuple[str, ...]) -> Atom | Not:
-    """The effect of a ground virtual step, as a ground goal literal."""
-    binding = dict(zip(action.params, args, strict=True))
-    lit = effect_literal(action)
-    atom = lit.atom if isinstance(lit, Not) else lit
-    ground = Atom(
-        atom.pred, tuple(Const(binding[str(t)]) if isinstance(t, Var) else t for t in atom.args)
-    )
-    return Not(ground) if isinstance(lit, Not) else ground
+    """The effect of a ground virtual step, as a ground goal literal: the target predicate
+    over the step's arguments (a virtual action's parameters are its predicate's)."""
+    if action.target is None:
+        raise TypeError(f"{action.name} is no virtual action")
+    atom = Atom(action.target.predicate, tuple(Const(a) for a in args))
+    return atom if action.target.positive else Not(atom)
+
+
+def _key(lit: Atom | Not) -> tuple[str, bool]:
+    return (lit.atom.pred, False) if isinstance(lit, Not) else (lit.pred, True)
 
 
 def disable(
@@ -163,35 +164,51 @@ def disable(
     disabled grounding, and the precondition `not va_disabled_<name>(params)`: only
     negative preconditions, which every planner here supports, and no equality.
     """
-    assert task.problem is not None
-    by_effect = {(_pred(effect_literal(v)), isinstance(effect_literal(v), Not)): v for v in virtual}
+    by_target = {(v.target.predicate, v.target.positive): v for v in virtual if v.target}
     facts: dict[str, list[Atom]] = {}
     for lit in literals:
-        v = by_effect.get((_pred(lit), isinstance(lit, Not)))
+        v = by_target.get(_key(lit))
         if v is not None:
             atom = lit.atom if isinstance(lit, Not) else lit
             facts.setdefault(v.name, []).append(Atom(DISABLED_PREFIX + v.name, atom.args))
     if not facts:
         return task, virtual
-    # A schema switched off before (by pruning, or an earlier goal) keeps its guard and
+    return _guard(task, virtual, DISABLED_PREFIX, set(facts), facts, negated=True)
+
+
+def allow_only(
+    task: Task, virtual: tuple[Action, ...], allowed: frozenset[Ground]
+) -> tuple[Task, tuple[Action, ...]]:
+    """Leave on only the `allowed` ground virtual actions: each schema with some allowed
+    grounding gets the precondition `va_allowed_<name>(params)`, true of exactly those;
+    a schema with none is dropped. The re-checks ask with it whether a plan exists
+    without one virtual step and with no new one (issue 9)."""
+    facts: dict[str, list[Atom]] = {}
+    for name, args in sorted(allowed):
+        facts.setdefault(name, []).append(
+            Atom(ALLOWED_PREFIX + name, tuple(Const(a) for a in args))
+        )
+    kept = tuple(v for v in virtual if v.name in facts)
+    return _guard(task, kept, ALLOWED_PREFIX, set(facts), facts, negated=False)
+
+
+def _guard(task, virtual, prefix, names, facts, negated: bool):
+    """Add the static guard `prefix<name>(params)` (negated, or not) to the named virtual
+    schemas, and the given facts to the initial state."""
+    assert task.problem is not None
+    # A schema guarded before (by pruning, or an earlier goal) keeps its guard and
     # predicate; only the new facts are added.
     taken = {p.name for p in task.domain.predicates}
     preds = list(task.domain.predicates)
     actions = []
     for v in virtual:
-        name = DISABLED_PREFIX + v.name
-        if v.name in facts and name not in taken:
+        name = prefix + v.name
+        if v.name in names and name not in taken:
             preds.append(Predicate(name, len(v.params), True, v.params))
-            guard = Not(Atom(name, tuple(Var(p) for p in v.params)))
-            v = Action(
-                v.name, v.params, And((v.precondition, guard)), v.effects, v.cost, v.kind, v.span
-            )
+            atom = Atom(name, tuple(Var(p) for p in v.params))
+            v = replace(v, precondition=And((v.precondition, Not(atom) if negated else atom)))
         actions.append(v)
     extra = tuple(f for fs in facts.values() for f in fs)
     problem = Problem(task.problem.objects, task.problem.init + extra, task.problem.goal)
     domain = Domain(tuple(preds), task.domain.actions, task.domain.constants)
     return Task(domain, problem), tuple(actions)
-
-
-def _pred(lit: Atom | Not) -> str:
-    return (lit.atom if isinstance(lit, Not) else lit).pred

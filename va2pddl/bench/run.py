@@ -42,13 +42,17 @@ class Row:
     calls: int
     peak_mb: float
     reason: str
+    checks: int = 0  # re-check calls (minimise, recheck)
+    check_seconds: float = 0.0
+    confirmed: bool | None = None
+    minimal: bool | None = None
 
 
 def correct(task: BenchTask, result: dict) -> bool:
     """The status is the expected one, and the explanation names the objects it must."""
     if result.get("status") != task.status:
         return False
-    mentions = result.get("mentions", "")
+    mentions = set(result.get("mentions", ()))
     return all(name in mentions for name in task.names)
 
 
@@ -92,6 +96,10 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         result.get("calls", 0),
         result.get("peak_mb", 0.0),
         result.get("reason", "")[:300],
+        result.get("checks", 0),
+        round(result.get("check_seconds", 0.0), 3),
+        result.get("confirmed"),
+        result.get("minimal"),
     )
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import resource
 import signal
 import sys
@@ -41,9 +42,11 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     wall = time.perf_counter() - start
     planner = sum(c.in_planner for c in e.calls)
     report = e.to_dict()
-    mentions = " ".join(
-        [*report["goal_list"], *(report["ring"] or []), *report["static_unmet"]]
-        + [f"{s['action']}({','.join(s['args'])})" for s in report["plan"] or []]
+    # The names an explanation gives as its cause: those of its virtual steps, its ring and
+    # its unmet static atoms; the plan's normal steps and the goal list are not causes.
+    mentions = sorted(
+        {n for s in report["virtual_steps"] for n in s["args"]}
+        | {n for text in [*(report["ring"] or []), *report["static_unmet"]] for n in _names(text)}
     )
     return {
         "status": e.status,
@@ -54,8 +57,18 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "startup": startup,
         "planner_seconds": planner,
         "calls": sum(1 for c in e.calls if c.goal != REACHABILITY),
+        "checks": sum(1 for c in e.calls if c.purpose in ("minimise", "recheck")),
+        "check_seconds": sum(c.seconds for c in e.calls if c.purpose in ("minimise", "recheck")),
+        "confirmed": e.confirmed,
+        "optimal": e.optimal,
+        "minimal": e.minimal,
         "mentions": mentions,
     }
+
+
+def _names(text: str) -> list[str]:
+    """The arguments of the atoms in `robAt(room5) & not isHeld(key1,hand1)`."""
+    return [a.strip() for part in re.findall(r"\(([^()]*)\)", text) for a in part.split(",")]
 
 
 def main(argv: list[str] | None = None) -> int:

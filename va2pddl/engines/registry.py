@@ -38,6 +38,12 @@ class Planner:
     # "unsolvable".
     confirm_with: str | None = None
 
+    @property
+    def uses_costs(self) -> bool:
+        """Plans with action costs; a planner that ignores them takes a virtual action as
+        freely as a normal one, so it explains nothing."""
+        return "action_costs" in self.supports
+
     def lacks(self, needed: frozenset[str]) -> list[str]:
         """The needed features this planner cannot handle (costs it merely ignores are not)."""
         return sorted(needed - self.supports - {"action_costs"})

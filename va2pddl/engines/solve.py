@@ -2,13 +2,7 @@
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import tempfile
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
@@ -16,6 +10,7 @@ from unified_planning.model import Problem
 
 from ..errors import PlannerChoiceError
 from ..pddl import SparseProblem, environment
+from . import up_inside
 from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
 
 _UP_KIND = {
@@ -126,15 +121,13 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
 def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
     env = environment()
     start = time.perf_counter()
-    with (
-        env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine,
-        _private_cwd(),
-    ):
+    with env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine:
         engine.skip_checks = True  # our registry, not the engine's claim, decides support
+        up_inside.private_sas_file(engine)
         try:
             result = engine.solve(problem, timeout=timeout)
         except BaseException:
-            _kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
+            up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
             raise
     seconds = time.perf_counter() - start
     in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
@@ -151,36 +144,6 @@ def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
     return Outcome(
         status, p.name, plan, p.optimal and status == "solved", seconds, reason, in_planner
     )
-
-
-@contextmanager
-def _private_cwd() -> Iterator[None]:
-    """Run the planner in a fresh directory: Fast Downward's driver writes `output.sas` into
-    the working directory, so two runs in one directory overwrite each other's task (seen
-    as plans that do not validate when the benchmark ran two jobs at once)."""
-    old = os.getcwd()
-    with tempfile.TemporaryDirectory(prefix="va2pddl-") as tmp:
-        os.chdir(tmp)
-        try:
-            yield
-        finally:
-            os.chdir(old)
-
-
-def _kill(engine) -> None:
-    """Kill the planner's process group (UP starts it in its own session)."""
-    proc = getattr(engine, "_process", None)
-    if proc is not None:
-        kill_group(proc)
-
-
-def kill_group(proc: subprocess.Popen) -> None:
-    """SIGKILL to a running process started with `start_new_session`, and its children."""
-    if proc.poll() is None:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
 
 
 def _valid(problem: Problem, plan) -> bool:

@@ -12,6 +12,7 @@ from .domain import (
     Domain,
     Predicate,
     Problem,
+    Target,
     Task,
     features,
 )
@@ -23,6 +24,7 @@ __all__ = [
     "Predicate",
     "Problem",
     "Task",
+    "Target",
     "features",
     "NORMAL",
     "SEMI",

@@ -41,8 +41,18 @@ class Predicate:
 
 
 @dataclass(frozen=True)
+class Target:
+    """What a virtual action does, as data: make `predicate` (over the action's own
+    parameters) true, or false when not `positive` (Alg. 1's `X_e_s` and `X_d_s`)."""
+
+    predicate: str
+    positive: bool
+
+
+@dataclass(frozen=True)
 class Action:
-    """An operator schema. `kind` is normal, or semi/full for a virtual action (Alg. 1)."""
+    """An operator schema. `kind` is normal, or semi/full for a virtual action (Alg. 1),
+    which also has its `target`."""
 
     name: str
     params: tuple[str, ...]
@@ -51,6 +61,7 @@ class Action:
     cost: int = 1
     kind: str = NORMAL
     span: Span | None = field(default=None, compare=False, repr=False)
+    target: Target | None = None
 
     def literal_effects(self) -> tuple[tuple[Atom, bool], ...]:
         """Every (atom, polarity) the action may produce, conditional effects included."""

@@ -1,0 +1,53 @@
+"""The two places where va2pddl reaches inside a UP engine, kept here so that an upgrade of
+unified-planning or up-fast-downward breaks one module loudly (tests/test_engines.py).
+
+1. Fast Downward's driver writes its translated task `output.sas` into the working
+   directory, so two calls in one directory overwrite each other's task (seen as plans
+   that do not validate when two benchmark jobs ran at once). UP runs the driver in the
+   caller's directory and has no option for it, and changing the directory of the whole
+   process would break calls made side by side in threads. So the driver is given
+   `--sas-file` beside UP's own plan file, in UP's private temporary folder.
+2. UP starts a planner in its own session and keeps the process in `engine._process`; on an
+   interrupt its whole process group must die with us.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+
+_DRIVER = "fast-downward.py"
+
+
+def private_sas_file(engine) -> None:
+    """Make a Fast Downward engine write `output.sas` beside its plan file."""
+    get_cmd = getattr(engine, "_get_cmd", None)
+    if get_cmd is None:
+        return
+
+    def cmd(domain: str, problem: str, plan: str) -> list[str]:
+        words = list(get_cmd(domain, problem, plan))
+        driver = next((i for i, w in enumerate(words) if str(w).endswith(_DRIVER)), None)
+        if driver is None or "--sas-file" in words:
+            return words
+        sas = os.path.join(os.path.dirname(plan), "output.sas")
+        return words[: driver + 1] + ["--sas-file", sas] + words[driver + 1 :]
+
+    engine._get_cmd = cmd
+
+
+def kill(engine) -> None:
+    """Kill the planner's process group (UP starts it in its own session)."""
+    proc = getattr(engine, "_process", None)
+    if proc is not None:
+        kill_group(proc)
+
+
+def kill_group(proc: subprocess.Popen) -> None:
+    """SIGKILL to a running process started with `start_new_session`, and its children."""
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass

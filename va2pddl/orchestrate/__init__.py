@@ -1,0 +1,29 @@
+"""The orchestrator: the progressive stages (stages.py) over recorded planner calls
+(calls.py), with the re-checks of plans that a planner did not minimise (checks.py), and
+what one plan alone shows (one_plan.py)."""
+
+from .calls import MAX_CHECKS, REACHABILITY, Attempt, Caller, Solver, cost_aware
+from .one_plan import confirm, plan_verdict
+from .run import Call, Goal, Run, Why, show_goal
+from .stages import MAX_GOALS, STAGES, Found, Stage, orchestrate
+
+__all__ = [
+    "MAX_CHECKS",
+    "MAX_GOALS",
+    "REACHABILITY",
+    "STAGES",
+    "Attempt",
+    "Call",
+    "Caller",
+    "Found",
+    "Goal",
+    "Run",
+    "Solver",
+    "Stage",
+    "Why",
+    "confirm",
+    "cost_aware",
+    "orchestrate",
+    "plan_verdict",
+    "show_goal",
+]

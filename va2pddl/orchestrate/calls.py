@@ -1,0 +1,186 @@
+"""Caller: makes and records the planner calls of one run, within its time limits.
+
+The solver is passed in (engines.solve for real; tests pass a scripted one). No call
+changes anything outside its own planner process.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from unified_planning.model import Problem as UPProblem
+
+from ..engines import PLANNERS, Outcome, Planner
+from ..errors import PlannerChoiceError
+from ..model import FULL, SEMI, Action, Problem, Task
+from ..pddl import to_up
+from ..reach import relaxed_reachable
+from ..virtual import Ground, VirtualSet, allow_only, disable
+from .run import Call, Goal, show_goal
+
+Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
+
+#: the goal recorded for the relaxed-reachability run of `prune` (no planner call)
+REACHABILITY = "(relaxed reachability)"
+
+#: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
+#: the full virtual actions) when --max-checks is not given
+MAX_CHECKS = 12
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """A call for one goal: what it gave, and the task and actions it was made on."""
+
+    outcome: Outcome
+    task: Task
+    actions: tuple[Action, ...]
+
+
+def cost_aware() -> list[str]:
+    """The registry's planners that plan with action costs (the virtual stages need them)."""
+    return [p.name for p in PLANNERS.values() if p.uses_costs]
+
+
+@dataclass
+class Caller:
+    task: Task
+    virtual: VirtualSet
+    solver: Solver
+    planner: Planner  # the planner of the stages with virtual actions
+    first: Planner | None = None  # stage 0's planner; None: `planner`
+    timeout: float | None = None  # in total
+    call_timeout: float | None = None  # per planner call
+    progress: Callable[[str], None] = lambda _msg: None
+    # Switch off the semi X_e_s whose s the normal actions reach in the delete relaxation
+    # (reach.py); a pruned call that finds no plan is made again without the pruning.
+    prune: bool = False
+    max_checks: int = MAX_CHECKS
+    calls: list[Call] = field(default_factory=list)
+    _start: float = field(default_factory=time.perf_counter)
+    _pruned: tuple[Task, tuple[Action, ...]] | None = None
+
+    # -- what a stage asks for ---------------------------------------------------------
+
+    def attempt(
+        self, stage: int, kinds: tuple[str, ...], goal: Goal, disable_goal: bool, purpose="stage"
+    ) -> Attempt:
+        """One call for goal g with the virtual actions of `kinds`: pruned first where
+        pruning is on, and again without it if the pruned call finds no plan. With
+        `disable_goal`, the virtual actions whose effect is in g are off (Sec. 5.1 step 2)."""
+        bases = [(self.task, self.virtual.all)]
+        if self.prune and SEMI in kinds:
+            bases.insert(0, self._pruned_base(stage))
+        for i, (base, virtual) in enumerate(bases):
+            task, actions = self._task_for(kinds, goal, base, virtual, disable_goal)
+            pruned = i < len(bases) - 1
+            tag = purpose if i == 0 else "unpruned"
+            outcome = self.call(stage, goal, task, actions, tag, " [pruned]" if pruned else "")
+            if outcome.status != "unsolvable":
+                break
+        return Attempt(outcome, task, actions)
+
+    def restricted(
+        self, stage: int, goal: Goal, allowed: frozenset[Ground], purpose: str
+    ) -> Outcome:
+        """A call for goal g with the normal actions and only the `allowed` ground virtual
+        actions."""
+        assert self.task.problem is not None
+        p = self.task.problem
+        base = Task(self.task.domain, Problem(p.objects, p.init, goal))
+        task, kept = allow_only(base, self.virtual.all, allowed)
+        return self.call(stage, goal, task, self.task.domain.actions + kept, purpose)
+
+    def checks_left(self) -> int:
+        return self.max_checks - sum(c.purpose in ("minimise", "recheck") for c in self.calls)
+
+    def call(
+        self,
+        stage: int,
+        goal: Goal,
+        task: Task,
+        actions: tuple[Action, ...],
+        purpose: str = "stage",
+        tag: str = "",
+    ) -> Outcome:
+        """One planner call, recorded; a spent time budget answers `timeout` unasked."""
+        planner = self._planner(stage)
+        shown = show_goal(goal) + tag
+        limit = self._remaining()
+        if limit is not None and limit <= 0:
+            outcome = Outcome("timeout", planner.name, reason="the total time limit was reached")
+        else:
+            what = "" if purpose == "stage" else f"{purpose}: "
+            self.progress(
+                f"  {what}planning for {shown} with {planner.name} ({len(actions)} action schemas)"
+            )
+            outcome = self.solver(to_up(task, actions), planner, limit)
+        self.calls.append(
+            Call(
+                stage,
+                shown,
+                outcome.status,
+                round(outcome.seconds, 3),
+                round(outcome.in_planner, 3),
+                outcome.planner or planner.name,
+                purpose,
+            )
+        )
+        self.progress(
+            f"  -> {outcome.status} in {outcome.seconds:.2f} s"
+            + (f" ({outcome.reason})" if outcome.reason else "")
+        )
+        return outcome
+
+    # -- helpers -----------------------------------------------------------------------
+
+    def _planner(self, stage: int) -> Planner:
+        if stage == 0:
+            return self.first or self.planner
+        if not self.planner.uses_costs:
+            raise PlannerChoiceError(
+                f"stage 0 found no plan, and planner {self.planner.name} ignores action "
+                f"costs, so it would take virtual actions as freely as normal ones; plan the "
+                f"stages with virtual actions with one of: {', '.join(cost_aware())}"
+            )
+        return self.planner
+
+    def _task_for(self, kinds, goal: Goal, base: Task, virtual, disable_goal: bool):
+        assert base.problem is not None
+        p = base.problem
+        task = Task(base.domain, Problem(p.objects, p.init, goal))
+        kept = tuple(a for a in virtual if a.kind in kinds)
+        if disable_goal:
+            task, kept = disable(task, kept, goal)
+        return task, self.task.domain.actions + kept
+
+    def _pruned_base(self, stage: int) -> tuple[Task, tuple[Action, ...]]:
+        """The task with the semi virtual actions of relaxed-reachable atoms off. Full ones
+        stay: a full X_e_s may have a reachable s (true at the start, deleted by an action,
+        added by none), and without it a stage-2 call could answer differently."""
+        if self._pruned is None:
+            start = time.perf_counter()
+            reach, inside = relaxed_reachable(self.task, self._remaining())
+            seconds = round(time.perf_counter() - start, 3)
+            self.calls.append(
+                Call(stage, REACHABILITY, "done", seconds, round(inside, 3), "", "reachability")
+            )
+            if reach is None:
+                self._pruned = (self.task, self.virtual.all)
+            else:
+                atoms = tuple(sorted(reach, key=str))
+                task, semi = disable(self.task, self.virtual.semi, atoms)
+                full = tuple(a for a in self.virtual.all if a.kind == FULL)
+                self._pruned = (task, full + semi)
+                self.progress(
+                    f"  pruning: {len(reach)} atoms are reachable without virtual actions"
+                )
+        return self._pruned
+
+    def _remaining(self) -> float | None:
+        limits = [t for t in (self.call_timeout,) if t is not None]
+        if self.timeout is not None:
+            limits.append(self.timeout - (time.perf_counter() - self._start))
+        return min(limits) if limits else None

@@ -1,0 +1,72 @@
+"""The re-checks that make a plan from a planner that does not minimise cost say no more
+than the paper's method would (issue 9).
+
+- `minimise`: drop needless virtual steps. A ground virtual action v of the plan is
+  needless when a plan exists with the normal actions and the plan's other virtual steps
+  only (no new one); that plan is kept instead. One pass in plan order gives a
+  subset-minimal set when every "no plan" on the way is a proof: a step found needed
+  stays needed for every subset of the steps around it.
+- `without_full`: stage 2 again with the full virtual actions off, for a plan with a full
+  step; a plan then means a layout problem alone.
+A cost-optimal plan needs neither: under the paper's step bound N it never pays C x N
+for a virtual step it can do without, nor C x N x N for a full step where semi ones do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..engines import Outcome, Step
+from ..virtual import Ground, VirtualSet
+from .calls import Caller
+from .run import Goal
+
+
+def grounds(plan: tuple[Step, ...], virtual: VirtualSet) -> list[Ground]:
+    """The distinct ground virtual actions of a plan, in plan order."""
+    seen = {(s.action, s.args): None for s in plan if s.action in virtual.by_name}
+    return list(seen)
+
+
+@dataclass(frozen=True)
+class Reduced:
+    """A plan after `minimise`: the plan kept, whether it is known to be minimal, and what
+    was dropped."""
+
+    outcome: Outcome
+    minimal: bool
+    dropped: tuple[Ground, ...] = ()
+
+
+def minimise(
+    c: Caller, stage: int, goal: Goal, outcome: Outcome, none_without_virtual: bool
+) -> Reduced:
+    """Reduce the plan's virtual steps to a subset-minimal set, within the run's budget of
+    re-check calls. `none_without_virtual`: the goal is known to have no plan with the
+    normal actions alone (stage 0's proof), so the last step needs no call."""
+    if outcome.optimal:
+        return Reduced(outcome, True)
+    assert outcome.plan is not None
+    current, minimal = outcome, True
+    tested: set[Ground] = set()
+    dropped: list[Ground] = []
+    while True:
+        steps = grounds(current.plan or (), c.virtual)
+        todo = [g for g in steps if g not in tested]
+        if not todo:
+            break
+        v = todo[0]
+        tested.add(v)
+        rest = frozenset(steps) - {v}
+        if not rest and none_without_virtual:
+            continue
+        if c.checks_left() <= 0:
+            c.progress("  re-check budget spent: the virtual steps may not be minimal")
+            return Reduced(current, False, tuple(dropped))
+        answer = c.restricted(stage, goal, rest, "minimise")
+        if answer.status == "solved":
+            current = answer
+            dropped.append(v)
+        elif answer.status != "unsolvable":
+            minimal = False  # no proof either way: v stays
+    return Reduced(current, minimal, tuple(dropped))

@@ -1,0 +1,249 @@
+"""The progressive stages of Sec. 5.1 as data, and one loop over them.
+
+Stage 0 plans with the normal actions, stage 1 adds the full virtual actions, stage 2 adds
+the semi ones and runs the goal-list loop, stage 3 checks static preconditions. Each stage
+is a function that takes what the stages before it found (`Found`) and returns either the
+run's verdict or its own finding for the next stage. Plans from a planner that does not
+minimise cost are re-checked (checks.py) before they decide anything.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+from ..engines import Outcome
+from ..model import FULL, SEMI
+from ..static_check import check
+from ..virtual import VirtualSet, ground_effect
+from .calls import Attempt, Caller
+from .checks import minimise
+from .run import Goal, Run, Why, show_goal
+
+#: the goal-list loop stops after this many subgoals without a verdict
+MAX_GOALS = 50
+
+
+@dataclass(frozen=True)
+class Found:
+    """What the stages so far established, for the next one to take."""
+
+    goal_list: tuple[Goal, ...] = ()
+    last: Attempt | None = None  # stage 2's call that proved its goal has no plan
+    confirmed: bool = True
+    notes: tuple[str, ...] = ()
+
+
+StageFn = Callable[[Caller, Found], "Run | Found"]
+
+
+@dataclass(frozen=True)
+class Stage:
+    number: int
+    title: str
+    run: StageFn
+    skip: Callable[[VirtualSet], bool] = lambda _v: False  # True: the stage cannot differ
+
+
+def normal(c: Caller, found: Found) -> Run | Found:
+    """Stage 0: one call for the goal G with the normal actions."""
+    goal = _goal(c)
+    o = c.attempt(0, (), goal, disable_goal=False).outcome
+    if o.status == "unsolvable":
+        return replace(found, goal_list=(goal,))
+    if o.status != "solved":
+        return _stopped(c, 0, o, found)
+    return _decided(c, "solved", 0, o, found)
+
+
+def full(c: Caller, found: Found) -> Run | Found:
+    """Stage 1: one call for G with the full virtual actions added; a plan is a lack of
+    action, its virtual steps reduced where the planner does not minimise cost."""
+    goal = _goal(c)
+    o = c.attempt(1, (FULL,), goal, disable_goal=False).outcome
+    if o.status == "unsolvable":
+        return found
+    if o.status != "solved":
+        return _stopped(c, 1, o, found)
+    r = minimise(c, 1, goal, o, none_without_virtual=True)
+    return _decided(c, "lack_of_action", 1, r.outcome, found, minimal=r.minimal)
+
+
+def goal_list(c: Caller, found: Found) -> Run | Found:
+    """Stage 2: the goal-list loop with ring detection (Sec. 5.1, steps 1-7)."""
+    goals: list[Goal] = [_goal(c)]
+    confirmed, minimal, notes = found.confirmed, True, list(found.notes)
+    while len(goals) <= MAX_GOALS:
+        g = goals[-1]
+        attempt = c.attempt(2, (FULL, SEMI), g, disable_goal=True)
+        o = attempt.outcome
+        so_far = replace(found, goal_list=tuple(goals), confirmed=confirmed, notes=tuple(notes))
+        if o.status == "unsolvable":
+            return replace(so_far, last=attempt)  # on to stage 3 with g, the last goal of L
+        if o.status != "solved":
+            return _stopped(c, 2, o, so_far)
+        if _has(c, o, FULL) and not o.optimal:
+            o, sure, note = _without_full(c, g, o)
+            confirmed, notes = confirmed and sure, notes + [note]
+        r = minimise(c, 2, g, o, none_without_virtual=len(goals) == 1)
+        o, minimal = r.outcome, minimal and r.minimal
+        so_far = replace(so_far, confirmed=confirmed, notes=tuple(notes))
+        if _has(c, o, FULL):
+            return _decided(c, "lack_of_action_and_layout", 2, o, so_far, minimal=minimal)
+        semi = next((s for s in o.plan or () if _kind(c, s.action) == SEMI), None)
+        if semi is None:
+            # g is reached with normal actions alone, yet the plan one level up needed a
+            # virtual step for it: g cannot be had where that plan needs it (README).
+            return _decided(c, "layout", 2, o, so_far, minimal=minimal, reached_alone=g)
+        new_goal: Goal = (ground_effect(c.virtual.by_name[semi.action], semi.args),)
+        if new_goal in goals:
+            ring = tuple(goals[goals.index(new_goal) :])
+            return _decided(c, "layout", 2, o, so_far, minimal=minimal, ring=ring)
+        goals.append(new_goal)
+    return _unexplained(
+        c, 2, Why.GOAL_LIST_LIMIT, f"the goal list grew past {MAX_GOALS}", tuple(goals)
+    )
+
+
+def static(c: Caller, found: Found) -> Run:
+    """Stage 3: the static preconditions of the last goal's achievers (Table 6)."""
+    goal = found.goal_list[-1] if found.goal_list else _goal(c)
+    if found.last is not None:
+        task, actions = found.last.task, found.last.actions
+    else:
+        task, actions = c.task, c.task.domain.actions + c.virtual.all
+    c.progress(f"  checking the static preconditions of the achievers of {show_goal(goal)}")
+    result = check(task, actions, goal)
+    planner = c.calls[-1].planner if c.calls else c.planner.name
+    if result.findings:
+        return Run(
+            "static_unmet",
+            3,
+            planner,
+            goal_list=found.goal_list,
+            findings=tuple(result.findings),
+            confirmed=found.confirmed and not result.unknown,
+            notes=found.notes,
+            unknown=tuple(result.unknown),
+        )
+    if result.unknown:
+        why, reason = (
+            Why.UNKNOWN_STATIC,
+            "the static check did not finish for " + ", ".join(result.unknown),
+        )
+    else:
+        why, reason = Why.NO_STATIC_CAUSE, "every static precondition can be met"
+    return _unexplained(c, 3, why, reason, found.goal_list, unknown=tuple(result.unknown))
+
+
+STAGES = (
+    Stage(0, "normal actions", normal),
+    Stage(1, "+ full virtual actions", full, lambda v: not v.full),
+    Stage(2, "+ semi virtual actions, goal-list loop", goal_list, lambda v: not v.semi),
+    Stage(3, "static preconditions", static),
+)
+
+
+def orchestrate(c: Caller) -> Run:
+    """Run the stages in order until one gives a verdict."""
+    found = Found()
+    for stage in STAGES:
+        if stage.skip(c.virtual):
+            c.progress(f"stage {stage.number} ({stage.title}): skipped, it cannot differ")
+            continue
+        c.progress(f"stage {stage.number} ({stage.title})")
+        out = stage.run(c, found)
+        if isinstance(out, Run):
+            return replace(out, calls=tuple(c.calls))
+        found = out
+    raise AssertionError("stage 3 always gives a verdict")
+
+
+# -- helpers ---------------------------------------------------------------------------
+
+
+def _goal(c: Caller) -> Goal:
+    assert c.task.problem is not None
+    return c.task.problem.goal
+
+
+def _kind(c: Caller, action: str) -> str | None:
+    v = c.virtual.by_name.get(action)
+    return None if v is None else v.kind
+
+
+def _has(c: Caller, o: Outcome, kind: str) -> bool:
+    return any(_kind(c, s.action) == kind for s in o.plan or ())
+
+
+def _without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:
+    """A plan with a full step from a planner that does not minimise cost: plan g again
+    without the full virtual actions. A plan then makes it a layout problem alone; a proof
+    of none confirms the full step. Returns the plan to go on with, whether the kind is
+    confirmed, and a note for the report."""
+    if c.checks_left() <= 0:
+        return o, False, "not confirmed: no re-check call was left to plan without full steps"
+    again = c.attempt(2, (SEMI,), g, disable_goal=True, purpose="recheck").outcome
+    if again.status == "solved":
+        return (
+            again,
+            True,
+            (
+                f"{c.planner.name} first found a plan with a full virtual step for "
+                f"{show_goal(g)}; without full virtual actions a plan exists, so no action is "
+                f"missing there"
+            ),
+        )
+    if again.status == "unsolvable":
+        return o, True, "confirmed: without the full virtual actions there is no plan"
+    return (
+        o,
+        False,
+        (
+            f"not confirmed: planning without the full virtual actions ended {again.status}, "
+            f"so a layout problem alone may explain it"
+        ),
+    )
+
+
+def _decided(
+    c: Caller, verdict: str, stage: int, o: Outcome, found: Found, minimal=None, **kw
+) -> Run:
+    """A verdict that a plan decides."""
+    return Run(
+        verdict,
+        stage,
+        o.planner,
+        plan=o.plan,
+        goal_list=found.goal_list if stage == 2 else (_goal(c),),
+        confirmed=found.confirmed,
+        optimal=o.optimal,
+        minimal=minimal,
+        notes=found.notes,
+        **kw,
+    )
+
+
+_WHY = {"timeout": Why.TIMEOUT, "unknown": Why.INCOMPLETE}
+
+
+def _stopped(c: Caller, stage: int, o: Outcome, found: Found) -> Run:
+    """A timeout, an incomplete search or an error: reported as such, never explained."""
+    why = _WHY.get(o.status, Why.PLANNER_ERROR)
+    reason = f"stage {stage} stopped: {o.status}" + (f" ({o.reason})" if o.reason else "")
+    return _unexplained(c, stage, why, reason, found.goal_list, planner=o.planner)
+
+
+def _unexplained(
+    c: Caller, stage: int, why: Why, reason: str, goals, planner: str = "", **kw
+) -> Run:
+    return Run(
+        "unexplained",
+        stage,
+        planner or (c.calls[-1].planner if c.calls else c.planner.name),
+        goal_list=tuple(goals),
+        why=why,
+        reason=reason,
+        confirmed=False,
+        **kw,
+    )
