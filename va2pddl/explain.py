@@ -51,6 +51,7 @@ class Explanation:
     minimal: bool | None = None
     notes: tuple[str, ...] = ()
     unknown: tuple[str, ...] = ()  # achievers whose static check did not finish
+    needed_for: tuple[str | None, ...] = ()  # the step that needs each later subgoal
 
     @property
     def limited(self) -> bool:
@@ -83,6 +84,7 @@ class Explanation:
             "virtual_steps": steps(self.virtual_steps),
             "goal_list": list(self.goal_list),
             "ring": None if self.ring is None else list(self.ring),
+            "needed_for": list(self.needed_for),
             "static_unmet": list(self.static_unmet),
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,
@@ -121,6 +123,7 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         run.minimal,
         run.notes,
         run.unknown,
+        tuple(None if s is None else str(s) for s in run.needed_for),
     )
 
 
@@ -186,6 +189,10 @@ def _text(run: Run, plan, vset: VirtualSet, costs) -> list[str]:
     return lines
 
 
+def _for(step: Step | None) -> str:
+    return "" if step is None else f" (for {step})"
+
+
 def _once(steps) -> list[tuple[PlanStep, int]]:
     """Each ground step once, in plan order, with how often the plan takes it."""
     counts = Counter(steps)
@@ -222,8 +229,13 @@ def _static(run: Run) -> list[str]:
 def _layout(run: Run) -> list[str]:
     if run.ring is not None:
         ring = [spaced(show_goal(g)) for g in run.ring]
-        needs = ring[0] + "".join(f" needs {g}, which" for g in ring[1:])
-        return ["layout problem, a ring of needs:", f"  {needs} needs {ring[0]} again"]
+        # the steps that need each ring atom: those of the ring's edges, the closing one last
+        fors = [_for(s) for s in run.needed_for[-len(ring) :]]
+        fors += [""] * (len(ring) - len(fors))
+        needs = ring[0] + "".join(
+            f" needs {g}{f}, which" for g, f in zip(ring[1:], fors[:-1], strict=True)
+        )
+        return ["layout problem, a ring of needs:", f"  {needs} needs {ring[0]}{fors[-1]} again"]
     if run.reached_alone is not None:
         g: Goal = run.reached_alone
         parent = run.goal_list[-2] if len(run.goal_list) > 1 else None

@@ -46,7 +46,12 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     # its unmet static atoms; the plan's normal steps and the goal list are not causes.
     mentions = sorted(
         {n for s in report["virtual_steps"] for n in s["args"]}
-        | {n for text in [*(report["ring"] or []), *report["static_unmet"]] for n in _names(text)}
+        | {
+            n
+            for text in [*(report["ring"] or []), *report["static_unmet"]]
+            + [s for s in report["needed_for"] if s]
+            for n in _names(text)
+        }
     )
     return {
         "status": e.status,

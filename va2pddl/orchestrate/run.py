@@ -74,6 +74,9 @@ class Run:
     minimal: bool | None = None
     notes: tuple[str, ...] = ()  # what the re-checks did, in a person's words
     unknown: tuple[str, ...] = ()  # achievers whose static check did not finish
+    # For each subgoal of the goal list after the first (and the one that closes a ring):
+    # the normal step of the plan one level up that needs it, when one does.
+    needed_for: tuple[Step | None, ...] = ()
 
     @property
     def limited(self) -> bool:

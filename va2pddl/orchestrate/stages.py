@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from ..engines import Outcome
+from ..dsl.syntax import Atom, Not, Var, atoms_of
+from ..engines import Outcome, Step
 from ..model import FULL, SEMI
 from ..static_check import check
 from ..virtual import VirtualSet, ground_effect
@@ -72,6 +73,7 @@ def full(c: Caller, found: Found) -> Run | Found:
 def goal_list(c: Caller, found: Found) -> Run | Found:
     """Stage 2: the goal-list loop with ring detection (Sec. 5.1, steps 1-7)."""
     goals: list[Goal] = [_goal(c)]
+    links: list[Step | None] = []
     confirmed, minimal, notes = found.confirmed, True, list(found.notes)
     while len(goals) <= MAX_GOALS:
         g = goals[-1]
@@ -90,15 +92,20 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
         so_far = replace(so_far, confirmed=confirmed, notes=tuple(notes))
         if _has(c, o, FULL):
             return _decided(c, "lack_of_action_and_layout", 2, o, so_far, minimal=minimal)
-        semi = next((s for s in o.plan or () if _kind(c, s.action) == SEMI), None)
-        if semi is None:
+        plan = o.plan or ()
+        at = next((i for i, s in enumerate(plan) if _kind(c, s.action) == SEMI), None)
+        if at is None:
             # g is reached with normal actions alone, yet the plan one level up needed a
             # virtual step for it: g cannot be had where that plan needs it (README).
             return _decided(c, "layout", 2, o, so_far, minimal=minimal, reached_alone=g)
+        semi = plan[at]
         new_goal: Goal = (ground_effect(c.virtual.by_name[semi.action], semi.args),)
+        links.append(_needing(c, plan[at + 1 :], new_goal[0]))
         if new_goal in goals:
             ring = tuple(goals[goals.index(new_goal) :])
-            return _decided(c, "layout", 2, o, so_far, minimal=minimal, ring=ring)
+            return _decided(
+                c, "layout", 2, o, so_far, minimal=minimal, ring=ring, needed_for=tuple(links)
+            )
         goals.append(new_goal)
     return _unexplained(
         c, 2, Why.GOAL_LIST_LIMIT, f"the goal list grew past {MAX_GOALS}", tuple(goals)
@@ -174,6 +181,24 @@ def _kind(c: Caller, action: str) -> str | None:
 
 def _has(c: Caller, o: Outcome, kind: str) -> bool:
     return any(_kind(c, s.action) == kind for s in o.plan or ())
+
+
+def _needing(c: Caller, steps: tuple[Step, ...], lit: Atom | Not) -> Step | None:
+    """The first normal step whose ground precondition has the literal `lit`."""
+    actions = {a.name: a for a in c.task.domain.actions}
+    atom, positive = (lit.atom, False) if isinstance(lit, Not) else (lit, True)
+    for s in steps:
+        a = actions.get(s.action)
+        if a is None:
+            continue
+        binding = dict(zip(a.params, s.args, strict=True))
+        for pre, pos in atoms_of(a.precondition):
+            args = tuple(
+                binding.get(str(t), str(t)) if isinstance(t, Var) else str(t) for t in pre.args
+            )
+            if pos == positive and pre.pred == atom.pred and args == tuple(map(str, atom.args)):
+                return s
+    return None
 
 
 def _without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:
