@@ -1,4 +1,6 @@
-"""Acceptance: the paper's case studies explained by the real planners, both of them."""
+"""Acceptance: the paper's case studies explained by the real planners, both of them, in
+both modes: the paper's method (naive: one cost-optimal planner at every stage) and the
+fast mode (its default planners, or ENHSP named at every stage)."""
 
 from __future__ import annotations
 
@@ -13,13 +15,22 @@ from va2pddl.cli import app
 from .conftest import load, template
 
 PLANNERS = ["fast-downward-opt", "enhsp-opt"]
+#: (mode, planner): the paper's method under both planners, the fast mode's defaults (Fast
+#: Downward's lama-first and greedy h^FF), and the fast mode with ENHSP named
+RUNS = [
+    ("naive", "fast-downward-opt"),
+    ("naive", "enhsp-opt"),
+    ("fast", "auto"),
+    ("fast", "enhsp-opt"),
+]
 
 
-def _explain(name, planner, **kw):
-    return api.explain(load(name), planner, **kw)
+def _explain(name, run, **kw):
+    mode, planner = run if isinstance(run, tuple) else ("naive", run)
+    return api.explain(load(name), planner, mode=mode, **kw)
 
 
-@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("planner", RUNS)
 def test_case1_lack_of_action_gives_the_papers_four_step_plan(planner):
     e = _explain("rooms-case1", planner)
     assert (e.status, e.stage) == ("lack_of_action", 1)
@@ -38,21 +49,24 @@ def test_case1_lack_of_action_gives_the_papers_four_step_plan(planner):
     assert [(s.action, s.args, s.kind) for s in e.virtual_steps] == [
         ("full_e_doorStatus", ("door12", "opened"), "full")
     ]
-    assert (
-        "no action can make doorStatus(door12, opened) true: the domain lacks it or the "
-        "robot cannot do it"
-    ) in e.text
+    assert "no action makes doorStatus(door12, opened) true (1 step of the plan needs it)" in e.text
+    assert e.confirmed and e.minimal and e.optimal == (planner[1] != "auto")
+    assert ("trust: confirmed" in e.text) and "robot" not in e.text
 
 
-@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("planner", RUNS)
 def test_case2_ring_between_room5_and_room4(planner):
     e = _explain("rooms-case2", planner)
     assert (e.status, e.stage) == ("layout", 2)
     assert e.ring == ("robAt(room5)", "robAt(room4)")
-    assert "robAt(room5) needs robAt(room4), which needs robAt(room5) again" in e.text
+    assert (
+        "robAt(room5) needs robAt(room4) (for moveTo(room5, room4, door45)), which needs "
+        "robAt(room5) (for moveTo(room4, room5, door45)) again"
+    ) in e.text
+    assert e.confirmed and e.minimal
 
 
-@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("planner", RUNS)
 def test_case2_without_robat_virtual_actions_key34_is_out_of_reach(planner):
     e = _explain("rooms-case2", planner, no_virtual=("robAt",))
     assert (e.status, e.stage) == ("layout", 2)
@@ -61,41 +75,27 @@ def test_case2_without_robat_virtual_actions_key34_is_out_of_reach(planner):
     assert e.ring == ("isHeld(key34,hand1)", "isPlaced(key34,table0)")
 
 
-@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("planner", RUNS)
 def test_case3_static_precondition_is_card_key14(planner):
     e = _explain("rooms-case3", planner)
     assert (e.status, e.stage) == ("static_unmet", 3)
     assert e.static_unmet == ("isCard(key14)",)
     assert e.goal_list == ("robAt(room5)", "doorStatus(door14,opened)")
     assert (
-        "the robot cannot pickup(key14, G, L, R) because isCard(key14) does not hold, "
-        "but it needs isHeld(key14, G) to openDoor(door14"
+        "pickup(key14, ?G, ?L, ?R) cannot be done for any ?G, ?L, ?R because isCard(key14) "
+        "does not hold, yet isHeld(key14, ?G) is needed for openDoor(door14"
     ) in e.text
+    assert e.confirmed and (e.optimal, e.minimal) == (None, None)
 
 
-@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("planner", RUNS)
 def test_solvable_task_is_solved_at_stage_0_with_no_virtual_step(planner):
     e = _explain("rooms-solvable", planner)
     assert (e.status, e.stage) == ("solved", 0)
     assert e.virtual_steps == () and len(e.plan) == 5 and len(e.calls) == 1
-
-
-def test_the_explanations_are_the_same_under_both_planners():
-    for name, kw in [
-        ("rooms-case1", {}),
-        ("rooms-case2", {}),
-        ("rooms-case2", {"no_virtual": ("robAt",)}),
-        ("rooms-case3", {}),
-    ]:
-        a, b = (_explain(name, p, **kw) for p in PLANNERS)
-        assert (a.status, a.stage, a.goal_list, a.ring, a.static_unmet) == (
-            b.status,
-            b.stage,
-            b.goal_list,
-            b.ring,
-            b.static_unmet,
-        )
-        assert Counter(s.kind for s in a.virtual_steps) == Counter(s.kind for s in b.virtual_steps)
+    # the deciding call's planner: lama-first solves it in the fast mode under auto
+    assert e.planner == ("fast-downward" if planner == ("fast", "auto") else planner[1])
+    assert e.calls[0].planner == e.planner
 
 
 def test_explain_json_has_exactly_the_documented_keys(runner):
@@ -107,16 +107,33 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "status",
         "stage",
         "planner",
+        "confirmed",
+        "optimal",
+        "minimal",
         "plan",
         "virtual_steps",
         "goal_list",
         "ring",
         "static_unmet",
+        "unknown_achievers",
+        "needed_for",
+        "reason",
+        "notes",
         "calls",
         "text",
     }
     assert [c["stage"] for c in data["calls"]] == [0, 1]
-    assert set(data["calls"][0]) == {"stage", "goal", "status", "seconds", "in_planner"}
+    assert set(data["calls"][0]) == {
+        "stage",
+        "goal",
+        "status",
+        "seconds",
+        "in_planner",
+        "planner",
+        "purpose",
+    }
+    assert [c["planner"] for c in data["calls"]] == ["fast-downward", "fd-greedy"]
+    assert (data["confirmed"], data["optimal"], data["minimal"]) == (True, False, True)
     assert data["virtual_steps"] == [
         {"action": "full_e_doorStatus", "args": ["door12", "opened"], "kind": "full"}
     ]

@@ -3,13 +3,19 @@ choices README.md documents where the paper is ambiguous."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
+from unified_planning.plans import ActionInstance, SequentialPlan
 
 from va2pddl import api
 from va2pddl import orchestrate as orch
 from va2pddl.dsl.syntax import Atom, Const, Not
 from va2pddl.engines import PLANNERS, Outcome, Step
-from va2pddl.virtual import DISABLED_PREFIX, disable
+from va2pddl.engines.solve import _valid
+from va2pddl.errors import PlannerChoiceError
+from va2pddl.orchestrate import stages
+from va2pddl.virtual import ALLOWED_PREFIX, DISABLED_PREFIX, disable
 
 from .conftest import load
 
@@ -20,7 +26,9 @@ def atom(text: str) -> Atom:
 
 
 class Scripted:
-    """Answers planner calls from a list, and records the goals and actions it was given."""
+    """Answers planner calls from a list, and records the problems it was given. Every
+    scripted plan is replayed by UP's validator on the problem of its call, so that no test
+    scripts a plan that no planner could return."""
 
     def __init__(self, answers):
         self.answers = list(answers)
@@ -28,94 +36,223 @@ class Scripted:
 
     def __call__(self, problem, planner, timeout):
         self.seen.append(problem)
-        return self.answers.pop(0)
+        answer = self.answers.pop(0)
+        if answer.plan is not None:
+            steps = [
+                ActionInstance(problem.action(s.action), tuple(problem.object(a) for a in s.args))
+                for s in answer.plan
+            ]
+            assert _valid(problem, SequentialPlan(steps)), f"invalid scripted plan {answer.plan}"
+        return replace(answer, planner=planner.name)
 
 
-def run(monkeypatch, name, answers, **kw):
+def caller(name, answers, planner="fast-downward-opt", **kw):
     fake = Scripted(answers)
-    monkeypatch.setattr(orch, "solve", fake)
     task = load(name)
-    vset = api.virtual(task, **kw)
-    return orch.Orchestrator(task, vset, PLANNERS["fast-downward-opt"]).run(), fake
+    vset = api.virtual(task, **kw.pop("vkw", {}))
+    return orch.Caller(task, vset, fake, PLANNERS[planner], **kw), fake
 
 
-def plan(*steps):
+def run(name, answers, **kw):
+    c, fake = caller(name, answers, **kw)
+    return orch.orchestrate(c), fake
+
+
+def plan(*steps, optimal=True):
     out = []
     for s in steps:
         action, args = s.rstrip(")").split("(")
         out.append(Step(action, tuple(a.strip() for a in args.split(","))))
-    return Outcome("solved", "fake", tuple(out), True, 0.01)
+    return Outcome("solved", "fake", tuple(out), optimal, 0.01)
 
 
 NO = Outcome("unsolvable", "fake", seconds=0.01)
+#: Case 2: the ring robAt(room5) <-> robAt(room4), as Fast Downward plans it
+TO_5 = ("semi_e_robAt(room4)", "moveTo(room5, room4, door45)")
+TO_4 = ("semi_e_robAt(room5)", "moveTo(room4, room5, door45)")
+#: Case 1 (no openDoor): the paper's plan, with a needless full step before it
+CASE1 = (
+    "moveTo(room1, room0, door01)",
+    "full_e_doorStatus(door12, opened)",
+    "moveTo(room2, room1, door12)",
+    "moveTo(room5, room2, door25)",
+)
 
 
-def test_stage_1_is_skipped_without_full_virtual_actions(monkeypatch):
-    r, fake = run(
-        monkeypatch,
-        "rooms-case2",
-        [
-            NO,
-            plan("semi_e_robAt(room4)", "moveTo(room5, room4, door45)"),
-            plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)"),
-        ],
-    )
+def test_stage_1_is_skipped_without_full_virtual_actions():
+    r, fake = run("rooms-case2", [NO, plan(*TO_5), plan(*TO_4)])
     assert [c.stage for c in r.calls] == [0, 2, 2]
     assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
+    assert [str(s) for s in r.needed_for] == [
+        "moveTo(room5, room4, door45)",
+        "moveTo(room4, room5, door45)",
+    ]
 
 
-def test_a_timeout_is_reported_never_explained(monkeypatch):
-    r, _ = run(monkeypatch, "rooms-case2", [NO, Outcome("timeout", "fake", seconds=5)])
-    assert r.verdict == "unexplained" and r.limited and "timeout" in r.reason
+def test_a_timeout_is_reported_never_explained():
+    r, _ = run("rooms-case2", [NO, Outcome("timeout", "fake", seconds=5)])
+    assert r.verdict == "unexplained" and r.why is orch.Why.TIMEOUT and r.limited
+    assert not r.confirmed
 
 
-def test_an_incomplete_search_at_stage_0_stops_the_run(monkeypatch):
-    r, fake = run(monkeypatch, "rooms-case2", [Outcome("unknown", "fake")])
-    assert r.verdict == "unexplained" and r.limited and len(fake.seen) == 1
+def test_an_incomplete_search_at_stage_0_stops_the_run():
+    r, fake = run("rooms-case2", [Outcome("unknown", "fake")])
+    assert r.why is orch.Why.INCOMPLETE and r.limited and len(fake.seen) == 1
 
 
-def test_a_full_virtual_step_in_stage_2_is_lack_of_action_and_layout(monkeypatch):
-    r, _ = run(
-        monkeypatch,
-        "rooms-case1",
-        [NO, NO, plan("full_e_doorStatus(door12, opened)", "semi_e_robAt(room5)")],
-    )
+def test_a_planner_error_is_typed_not_searched_for_in_a_string():
+    r, _ = run("rooms-case2", [Outcome("error", "fake", reason="it crashed")])
+    assert r.why is orch.Why.PLANNER_ERROR and not r.limited
+
+
+def test_a_full_virtual_step_in_an_optimal_stage_2_plan_is_lack_of_action_and_layout():
+    r, fake = run("rooms-case1", [NO, NO, plan("semi_e_handStatus(hand1, full)", *CASE1)])
     assert r.verdict == "lack_of_action_and_layout" and r.stage == 2
+    assert r.confirmed and r.optimal and r.minimal and len(fake.seen) == 3
 
 
-def test_choice_a_subgoal_reached_with_normal_actions_alone_is_a_layout_problem(monkeypatch):
-    """README: a subgoal whose plan has no virtual step."""
-    r, _ = run(
-        monkeypatch,
-        "rooms-case2",
+def test_a_greedy_full_step_is_rechecked_without_full_virtual_actions():
+    """A plan with a full step from a planner that does not minimise cost: stage 2 again
+    without the full virtual actions; a plan then makes it a layout problem there, and a
+    proof of none (one level down) confirms the full step."""
+    r, fake = run(
+        "rooms-case1",
         [
             NO,
-            plan("semi_e_isHeld(key34, hand1)", "moveTo(room1, room0, door01)"),
-            plan("pickup(key34, hand1, table4, room4)"),
+            NO,
+            plan("semi_e_handStatus(hand1, full)", *CASE1, optimal=False),
+            plan("semi_e_robAt(room2)", "moveTo(room5, room2, door25)", optimal=False),
+            plan(*CASE1[:3], optimal=False),  # for robAt(room2)
+            NO,  # robAt(room2) without full virtual actions
+            NO,  # robAt(room2) with the normal actions alone
         ],
+        planner="fd-greedy",
     )
-    assert r.verdict == "layout" and r.ring is None
-    assert r.reached_alone == (atom("isHeld(key34,hand1)"),)
+    assert [(c.stage, c.purpose) for c in r.calls] == [
+        (0, "stage"),
+        (1, "stage"),
+        (2, "stage"),
+        (2, "recheck"),
+        (2, "stage"),
+        (2, "recheck"),
+        (2, "minimise"),
+    ]
+    recheck = fake.seen[3]
+    assert not any(a.name.startswith("full_") for a in recheck.actions)
+    assert r.verdict == "lack_of_action_and_layout"
+    assert r.goal_list == ((atom("robAt(room5)"),), (atom("robAt(room2)"),))
+    assert r.confirmed and r.minimal and r.optimal is False
+    assert any("no action is missing there" in n for n in r.notes)
+    assert any(n.startswith("confirmed: without the full virtual actions") for n in r.notes)
 
 
-def test_choice_the_first_semi_step_gives_the_next_goal_and_the_last_plan_is_reported(
-    monkeypatch,
-):
-    """README: the effect of the first semi step in plan order is the new goal."""
-    last = plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)")
+def test_an_inconclusive_recheck_leaves_the_verdict_unconfirmed():
     r, _ = run(
-        monkeypatch,
-        "rooms-case2",
+        "rooms-case1",
+        [
+            NO,
+            NO,
+            plan("semi_e_handStatus(hand1, full)", *CASE1, optimal=False),
+            Outcome("timeout", "fake"),
+            NO,
+            NO,
+        ],
+        planner="fd-greedy",
+    )
+    assert r.verdict == "lack_of_action_and_layout" and not r.confirmed
+
+
+def test_a_needless_virtual_step_is_dropped():
+    """Stage 1 with a planner that does not minimise cost: full_d_doorStatus(door12,closed)
+    is needless, since a plan exists with the other full step alone."""
+    r, fake = run(
+        "rooms-case1",
+        [
+            NO,
+            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+            plan(*CASE1, optimal=False),
+        ],
+        planner="fd-greedy",
+    )
+    assert [c.purpose for c in r.calls] == ["stage", "stage", "minimise"]
+    restricted = fake.seen[2]
+    assert [a.name for a in restricted.actions if "_e_" in a.name or "_d_" in a.name] == [
+        "full_e_doorStatus"
+    ]
+    allowed = {str(f) for f, v in restricted.explicit_initial_values.items() if v.is_true()}
+    assert f"{ALLOWED_PREFIX}full_e_doorStatus(door12, opened)" in allowed
+    assert r.verdict == "lack_of_action" and r.minimal and r.plan == plan(*CASE1).plan
+    # the last step is needed without a call: stage 0 proved no plan with none
+
+
+def test_the_recheck_budget_is_bounded_and_reported():
+    r, fake = run(
+        "rooms-case1",
+        [NO, plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False)],
+        planner="fd-greedy",
+        max_checks=0,
+    )
+    assert len(fake.seen) == 2 and r.minimal is False and len(r.plan) == 5
+
+
+def test_an_inconclusive_minimise_call_keeps_the_step_and_says_so():
+    r, _ = run(
+        "rooms-case1",
+        [
+            NO,
+            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+            Outcome("timeout", "fake"),
+            NO,  # the other step is needed
+        ],
+        planner="fd-greedy",
+    )
+    assert r.minimal is False and len(r.plan) == 5 and r.confirmed
+
+
+def test_a_planner_that_ignores_costs_plans_stage_0_only():
+    c, fake = caller("rooms-case1", [NO], planner="fast-downward")
+    with pytest.raises(PlannerChoiceError, match="ignores action costs.*fd-greedy"):
+        orch.orchestrate(c)
+    assert len(fake.seen) == 1
+
+
+def test_the_goal_list_stops_at_max_goals(monkeypatch):
+    monkeypatch.setattr(stages, "MAX_GOALS", 1)
+    r, _ = run("rooms-case2", [NO, plan(*TO_5)])
+    assert r.why is orch.Why.GOAL_LIST_LIMIT and len(r.goal_list) == 2
+
+
+def test_choice_a_subgoal_reached_with_normal_actions_alone_is_a_layout_problem():
+    """README: a subgoal whose plan has no virtual step (here on the solvable task, with a
+    scripted "no plan" at stage 0)."""
+    r, _ = run(
+        "rooms-solvable",
         [
             NO,
             plan(
+                "semi_e_isHeld(key12, hand1)",
                 "moveTo(room1, room0, door01)",
-                "semi_e_robAt(room4)",
-                "semi_e_doorStatus(door34, opened)",
+                "openDoor(door12, hand1, key12, room1, room2)",
+                "moveTo(room2, room1, door12)",
+                "moveTo(room5, room2, door25)",
             ),
-            last,
+            plan("pickup(key12, hand1, table0, room0)"),
         ],
     )
+    assert r.verdict == "layout" and r.ring is None
+    assert r.reached_alone == (atom("isHeld(key12,hand1)"),)
+
+
+def test_choice_the_first_semi_step_gives_the_next_goal_and_the_last_plan_is_reported():
+    """README: the effect of the first semi step in plan order is the new goal."""
+    last = plan(*TO_4)
+    first = plan(
+        "moveTo(room1, room0, door01)",
+        "semi_e_robAt(room4)",
+        "semi_e_doorStatus(door34, opened)",
+        "moveTo(room5, room4, door45)",
+    )
+    r, _ = run("rooms-case2", [NO, first, last])
     assert r.goal_list[1] == (atom("robAt(room4)"),)
     assert r.plan == last.plan
 
@@ -148,13 +285,13 @@ def test_choice_conjunctive_goal_disables_the_virtual_action_of_every_atom():
     assert changed == ["semi_e_isHeld", "semi_e_robAt"]
 
 
-def test_every_call_is_recorded_with_stage_goal_status_and_seconds(monkeypatch):
-    r, _ = run(monkeypatch, "rooms-case1", [NO, plan("full_e_doorStatus(door12, opened)")])
-    assert [(c.stage, c.goal, c.status) for c in r.calls] == [
-        (0, "robAt(room5)", "unsolvable"),
-        (1, "robAt(room5)", "solved"),
+def test_every_call_is_recorded_with_stage_goal_status_planner_and_purpose():
+    r, _ = run("rooms-case1", [NO, plan(*CASE1)])
+    assert [(c.stage, c.goal, c.status, c.planner, c.purpose) for c in r.calls] == [
+        (0, "robAt(room5)", "unsolvable", "fast-downward-opt", "stage"),
+        (1, "robAt(room5)", "solved", "fast-downward-opt", "stage"),
     ]
-    assert all(c.seconds >= 0 for c in r.calls)
+    assert r.planner == "fast-downward-opt"
 
 
 @pytest.mark.parametrize("planner", ["fd-hmax", "enhsp-opt"])
@@ -172,46 +309,40 @@ def test_conditional_effect_and_disjunctive_requirement_yield_a_lack_of_action(p
 def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypatch):
     """Fast mode: the semi virtual actions of relaxed-reachable atoms are off in the first
     try; if that try finds no plan, the same goal is planned again with all of them."""
-    fake = Scripted(
-        [
-            NO,  # stage 0
-            NO,  # stage 2, pruned
-            plan("semi_e_robAt(room4)", "moveTo(room5, room4, door45)"),  # unpruned
-            plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)"),  # pruned again
-        ]
-    )
-    monkeypatch.setattr(orch, "solve", fake)
     monkeypatch.setattr(
-        orch, "relaxed_reachable", lambda task, limit: (frozenset([atom("robAt(room4)")]), 0.1)
+        orch.calls,
+        "relaxed_reachable",
+        lambda task, limit: (frozenset([atom("robAt(room4)")]), 0.1),
     )
-    task = load("rooms-case2")
-    r = orch.Orchestrator(task, api.virtual(task), PLANNERS["fast-downward-opt"], prune=True).run()
+    r, fake = run("rooms-case2", [NO, NO, plan(*TO_5), plan(*TO_4)], prune=True)
     assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
-    goals = [c.goal for c in r.calls]
-    assert goals == [
-        "robAt(room5)",
-        "(relaxed reachability)",
-        "robAt(room5) [pruned]",
-        "robAt(room5)",
-        "robAt(room4) [pruned]",
+    assert [(c.goal, c.purpose) for c in r.calls] == [
+        ("robAt(room5)", "stage"),
+        ("(relaxed reachability)", "reachability"),
+        ("robAt(room5) [pruned]", "stage"),
+        ("robAt(room5)", "unpruned"),
+        ("robAt(room4) [pruned]", "stage"),
     ]
     pruned = fake.seen[1]
     facts = {str(f) for f, v in pruned.explicit_initial_values.items() if v.is_true()}
     assert f"{DISABLED_PREFIX}semi_e_robAt(room4)".lower() in {f.lower() for f in facts}
 
 
-def test_stage_0_may_take_another_planner(monkeypatch):
-    names = []
+def test_pruning_switches_off_semi_virtual_actions_only(monkeypatch):
+    """A full X_e_s may have a relaxed-reachable s (true at the start, deleted by an action,
+    added by none); it must stay on."""
+    reach = frozenset([atom("doorStatus(door01,closed)"), atom("robAt(room1)")])
+    monkeypatch.setattr(orch.calls, "relaxed_reachable", lambda task, limit: (reach, 0.1))
+    c, _ = caller("rooms-case1", [], prune=True)
+    task, actions = c._pruned_base(2)
+    guarded = {p.name for p in task.domain.predicates if p.name.startswith(DISABLED_PREFIX)}
+    assert guarded == {DISABLED_PREFIX + "semi_e_robAt"}
+    assert [a for a in actions if a.kind == "full"] == list(c.virtual.full)
 
-    def fake(problem, planner, timeout):
-        names.append(planner.name)
-        return (
-            NO if len(names) == 1 else plan("semi_e_robAt(room5)", "moveTo(room4, room5, door45)")
-        )
 
-    monkeypatch.setattr(orch, "solve", fake)
-    task = load("rooms-case2")
-    orch.Orchestrator(
-        task, api.virtual(task), PLANNERS["fd-hmax"], first=PLANNERS["fast-downward"]
-    ).run()
-    assert names[0] == "fast-downward" and set(names[1:]) == {"fd-hmax"}
+def test_stage_0_may_take_another_planner():
+    c, fake = caller("rooms-case2", [NO, plan(*TO_5), plan(*TO_4)], planner="fd-hmax")
+    c.first = PLANNERS["fast-downward"]
+    r = orch.orchestrate(c)
+    assert [x.planner for x in r.calls] == ["fast-downward", "fd-hmax", "fd-hmax"]
+    assert r.planner == "fd-hmax"
