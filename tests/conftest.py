@@ -18,6 +18,8 @@ TEMPLATE_TASKS = {
     "rooms-case1": ("rooms/domain_no_open.va", "rooms/case1.va", None),
     "rooms-case2": ("rooms/domain.va", "rooms/case2.va", None),
     "rooms-case3": ("rooms/domain_card.va", "rooms/case3.va", None),
+    "rooms-oneway": ("rooms/domain.va", "rooms/oneway.va", None),
+    "rooms-one-hand": ("rooms/domain.va", "rooms/one_hand.va", None),
     "moveto": ("moveto/domain.va", "moveto/problem.va", 1),
     "greet": ("greet/domain.va", "greet/problem.va", 3),
 }

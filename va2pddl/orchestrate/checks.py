@@ -17,9 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..engines import Outcome, Step
+from ..model import SEMI
 from ..virtual import Ground, VirtualSet
 from .calls import Caller
-from .run import Goal
+from .run import Goal, show_goal
 
 
 def grounds(plan: tuple[Step, ...], virtual: VirtualSet) -> list[Ground]:
@@ -70,3 +71,33 @@ def minimise(
         elif answer.status != "unsolvable":
             minimal = False  # no proof either way: v stays
     return Reduced(current, minimal, tuple(dropped))
+
+
+def without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:
+    """A plan with a full step from a planner that does not minimise cost: plan g again
+    without the full virtual actions. A plan then makes it a layout problem alone; a proof
+    of none confirms the full step. Returns the plan to go on with, whether the kind is
+    confirmed, and a note for the report."""
+    if c.checks_left() <= 0:
+        return o, False, "not confirmed: no re-check call was left to plan without full steps"
+    again = c.attempt(2, (SEMI,), g, disable_goal=True, purpose="recheck").outcome
+    if again.status == "solved":
+        return (
+            again,
+            True,
+            (
+                f"{c.planner.name} first found a plan with a full virtual step for "
+                f"{show_goal(g)}; without full virtual actions a plan exists, so no action is "
+                f"missing there"
+            ),
+        )
+    if again.status == "unsolvable":
+        return o, True, "confirmed: without the full virtual actions there is no plan"
+    return (
+        o,
+        False,
+        (
+            f"not confirmed: planning without the full virtual actions ended {again.status}, "
+            f"so a layout problem alone may explain it"
+        ),
+    )

@@ -18,7 +18,7 @@ from ..model import FULL, SEMI
 from ..static_check import check
 from ..virtual import VirtualSet, ground_effect
 from .calls import Attempt, Caller
-from .checks import minimise
+from .checks import minimise, without_full
 from .run import Goal, Run, Why, show_goal
 
 #: the goal-list loop stops after this many subgoals without a verdict
@@ -85,7 +85,7 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
         if o.status != "solved":
             return _stopped(c, 2, o, so_far)
         if _has(c, o, FULL) and not o.optimal:
-            o, sure, note = _without_full(c, g, o)
+            o, sure, note = without_full(c, g, o)
             confirmed, notes = confirmed and sure, notes + [note]
         r = minimise(c, 2, g, o, none_without_virtual=len(goals) == 1)
         o, minimal = r.outcome, minimal and r.minimal
@@ -199,36 +199,6 @@ def _needing(c: Caller, steps: tuple[Step, ...], lit: Atom | Not) -> Step | None
             if pos == positive and pre.pred == atom.pred and args == tuple(map(str, atom.args)):
                 return s
     return None
-
-
-def _without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:
-    """A plan with a full step from a planner that does not minimise cost: plan g again
-    without the full virtual actions. A plan then makes it a layout problem alone; a proof
-    of none confirms the full step. Returns the plan to go on with, whether the kind is
-    confirmed, and a note for the report."""
-    if c.checks_left() <= 0:
-        return o, False, "not confirmed: no re-check call was left to plan without full steps"
-    again = c.attempt(2, (SEMI,), g, disable_goal=True, purpose="recheck").outcome
-    if again.status == "solved":
-        return (
-            again,
-            True,
-            (
-                f"{c.planner.name} first found a plan with a full virtual step for "
-                f"{show_goal(g)}; without full virtual actions a plan exists, so no action is "
-                f"missing there"
-            ),
-        )
-    if again.status == "unsolvable":
-        return o, True, "confirmed: without the full virtual actions there is no plan"
-    return (
-        o,
-        False,
-        (
-            f"not confirmed: planning without the full virtual actions ended {again.status}, "
-            f"so a layout problem alone may explain it"
-        ),
-    )
 
 
 def _decided(
