@@ -52,6 +52,23 @@ def test_the_corridor_and_its_solvable_twin(tmp_path, solvable):
         assert "door5" in result["mentions"] and "key5" in result["mentions"]
 
 
+def test_a_name_in_the_plans_normal_steps_alone_is_not_named():
+    """The ground truth counts the names of the cause, not of every step of the plan."""
+    report = {
+        "plan": [{"action": "moveTo", "args": ["room5", "room4", "door5"], "kind": "normal"}],
+        "virtual_steps": [{"action": "semi_e_robAt", "args": ["room4"], "kind": "semi"}],
+        "goal_list": ["robAt(room5)", "doorStatus(door5,opened)"],
+        "ring": ["robAt(room5)", "robAt(room4)"],
+        "needed_for": [None, None],
+        "static_unmet": ["isCard(?k)"],
+    }
+    names = worker.mentions(report)
+    assert names == ["?k", "room4", "room5"]
+    task = suite.BenchTask("t", "corridor", 6, "", "", "layout", ("door5",))
+    assert not run.correct(task, {"status": "layout", "mentions": names})
+    assert run.correct(task, {"status": "layout", "mentions": names + ["door5"]})
+
+
 def test_the_naive_configuration_agrees_on_a_grid_flaw(tmp_path):
     world = grid(3, "lack_layout", 1)
     result = _explained(tmp_path, world, "naive")

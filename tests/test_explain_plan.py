@@ -85,9 +85,40 @@ def test_with_all_virtual_actions_a_semi_step_is_cheaper_than_a_full_one(runner,
     cd, _, plan = compiled(runner, tmp_path, d, p, "all")
     assert "va_disabled_semi_e_robat" in cd.read_text()
     e = api.explain_plan(api.load(d, p), plan)
-    assert e.status == "layout"
+    assert e.status == "layout" and not e.confirmed
     assert e.goal_list[1:] == ("robAt(room2)",)
     assert "va2pddl explain follows the goal list" in e.text.replace("`", "")
+    assert "a candidate layout problem: a lack of action may hide behind it" in e.text
+    assert "trust: NOT confirmed" in e.text and e.calls == ()
+
+
+def test_confirm_makes_the_missing_stage_calls_and_finds_the_lack_of_action(runner, tmp_path):
+    """Case 1: the semi-only plan of `--virtual all` is a candidate; --confirm asks stage 0
+    and stage 1, and stage 1's plan (a full step) replaces it: a lack of action."""
+    d, p = template("rooms-case1")
+    _, _, plan = compiled(runner, tmp_path, d, p, "all")
+    e = api.explain_plan(api.load(d, p), plan, confirm_calls=True)
+    assert [(c.stage, c.purpose, c.status) for c in e.calls] == [
+        (0, "confirm", "unsolvable"),
+        (1, "confirm", "solved"),
+    ]
+    assert e.status == "lack_of_action"
+    assert [str(s) for s in e.virtual_steps] == ["full_e_doorStatus(door12, opened)"]
+    assert "the stage-1 call found a plan" in e.text
+
+
+def test_confirm_confirms_a_lack_of_action(runner, tmp_path):
+    d = TEMPLATES / "pddl/gripper/domain_no_drop.pddl"
+    p = TEMPLATES / "pddl/gripper/problem.pddl"
+    _, _, plan = compiled(runner, tmp_path, d, p, "full")
+    result = runner.invoke(
+        app, ["explain-plan", str(d), str(p), str(plan), "--confirm", "-f", "json"]
+    )
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.stdout)
+    assert report["status"] == "lack_of_action" and report["confirmed"]
+    assert [c["purpose"] for c in report["calls"]][:1] == ["confirm"]
+    assert "confirmed by the stage calls below" in report["notes"]
 
 
 def test_fast_downward_on_compiled_pddl_output_maps_back_with_the_files_names(runner, tmp_path):
@@ -95,7 +126,8 @@ def test_fast_downward_on_compiled_pddl_output_maps_back_with_the_files_names(ru
     p = TEMPLATES / "pddl/gripper/problem.pddl"
     _, _, plan = compiled(runner, tmp_path, d, p, "full")
     e = api.explain_plan(api.load(d, p), plan)
-    assert e.status == "lack_of_action"
+    assert e.status == "lack_of_action" and not e.confirmed
+    assert "a candidate: it holds only if the task has no plan with the normal actions" in e.text
     assert sorted(str(s) for s in e.virtual_steps) == [
         f"full_e_at(Ball{i}, roomB)" for i in (1, 2, 3)
     ]

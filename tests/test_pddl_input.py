@@ -131,7 +131,7 @@ def test_equality_quantifiers_and_implications_are_rewritten(tmp_path):
             "logistics/domain.pddl",
             "logistics/problem_no_city.pddl",
             "static_unmet",
-            "in-city(office2,c)",
+            "in-city(office2,?c)",
         ),
     ],
 )

@@ -31,6 +31,15 @@ def test_the_examples_are_found():
     assert len(TASKS) >= 14  # 14 folders in unified-planning 1.3, counters has two problems
 
 
+#: the examples va2pddl reads; the others use features outside classical planning
+READ = {"depot", "miconic", "safe_road", "citycar"}
+
+
+def test_the_classical_examples_are_the_ones_read(runner):
+    names = {d.parent.name for d, _ in TASKS}
+    assert READ <= names
+
+
 @pytest.mark.parametrize(
     "domain, problem", TASKS, ids=[f"{d.parent.name}-{p.stem}" for d, p in TASKS]
 )
@@ -44,4 +53,5 @@ def test_each_example_is_explained_solved_or_refused(runner, domain, problem):
         return
     assert result.exit_code == 0, result.output
     report = json.loads(result.stdout)
-    assert report["status"] != "unexplained"
+    # every example that is read has a plan (the shipped examples are solvable)
+    assert report["status"] == "solved" and report["confirmed"], report["text"]

@@ -72,7 +72,7 @@ def test_no_virtual_of_an_unknown_predicate_is_an_error():
 
 def test_default_n_exceeds_the_normal_plan_of_a_252_room_corridor():
     """A 252-room corridor needs more than 1000 normal steps (4 objects a room)."""
-    assert default_max_steps(4 * 252) > 1000
+    assert default_max_steps(4 * 252) == 4032
     assert default_max_steps(3) == 100
 
 

@@ -127,6 +127,7 @@ class _Context:
         self.statics, self.facts, self.actions, self.init = statics, facts, actions, init
         self.objects = objects
         self.spent = 0
+        self._index: dict[tuple, dict[tuple, list[tuple[str, ...]]]] = {}
 
     def holds(self, lit: Atom | Not, theta: Binding) -> bool:
         """True when the literal holds initially for some value of its unbound variables:
@@ -182,14 +183,33 @@ class _Context:
         if not atoms:
             yield theta
             return
-        first, rest = atoms[0], atoms[1:]
-        for row in self.facts.get(first.pred, ()):
+        # the atom with the fewest matching facts first, found through an index on the
+        # arguments already bound: a join over unindexed facts grew as their product
+        # (a fuel-level domain examined a million bindings for one achiever)
+        options = [(self._rows(x, theta), i) for i, x in enumerate(atoms)]
+        rows, at = min(options, key=lambda o: len(o[0]))
+        first, rest = atoms[at], atoms[:at] + atoms[at + 1 :]
+        for row in rows:
             self.spent += 1
             if self.spent > MAX_BINDINGS:
                 raise _OutOfBudget
             b = dict(theta)
             if all(_unify(t, v, b) for t, v in zip(first.args, row, strict=True)):
                 yield from self._join(rest, b)
+
+    def _rows(self, atom: Atom, theta: Binding) -> list[tuple[str, ...]]:
+        """The facts of atom's predicate that agree with its bound arguments."""
+        bound = tuple(
+            (i, v) for i, t in enumerate(atom.args) if (v := _value(t, theta)) is not None
+        )
+        positions = tuple(i for i, _ in bound)
+        index = self._index.get((atom.pred, positions))
+        if index is None:
+            index = {}
+            for row in self.facts.get(atom.pred, ()):
+                index.setdefault(tuple(row[i] for i in positions), []).append(row)
+            self._index[(atom.pred, positions)] = index
+        return index.get(tuple(v for _, v in bound), [])
 
     def finding(self, a: Action, theta: Binding, lit: Atom | Not, needed_by: str | None):
         """Why `a` has no grounding under theta: the static atoms that no fact matches,

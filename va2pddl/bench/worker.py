@@ -42,17 +42,6 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     wall = time.perf_counter() - start
     planner = sum(c.in_planner for c in e.calls)
     report = e.to_dict()
-    # The names an explanation gives as its cause: those of its virtual steps, its ring and
-    # its unmet static atoms; the plan's normal steps and the goal list are not causes.
-    mentions = sorted(
-        {n for s in report["virtual_steps"] for n in s["args"]}
-        | {
-            n
-            for text in [*(report["ring"] or []), *report["static_unmet"]]
-            + [s for s in report["needed_for"] if s]
-            for n in _names(text)
-        }
-    )
     return {
         "status": e.status,
         "stage": e.stage,
@@ -67,8 +56,18 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "confirmed": e.confirmed,
         "optimal": e.optimal,
         "minimal": e.minimal,
-        "mentions": mentions,
+        "mentions": mentions(report),
     }
+
+
+def mentions(report: dict) -> list[str]:
+    """The names an explanation gives as its cause: the arguments of its virtual steps, of
+    its ring atoms and of the steps that need them, and of its unmet static atoms. The
+    plan's normal steps and the goal list are no cause, so they do not count."""
+    texts = [*(report["ring"] or []), *report["static_unmet"]]
+    texts += [s for s in report["needed_for"] if s]
+    names = {n for s in report["virtual_steps"] for n in s["args"]}
+    return sorted(names | {n for text in texts for n in _names(text)})
 
 
 def _names(text: str) -> list[str]:
