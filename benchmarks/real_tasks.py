@@ -52,7 +52,7 @@ def explain(domain: Path, problem: Path, timeout: float, mode: str) -> dict:
     try:
         report = json.loads(proc.stdout)
     except json.JSONDecodeError:
-        last = (proc.stderr.strip().splitlines() or [""])[-1]
+        last = (proc.stderr.strip().splitlines() or [""])[0]  # error: file:line:col: ...
         return {"status": "refused", "exit": proc.returncode, "wall": wall, "error": last}
     checks = [c for c in report["calls"] if c["purpose"] in ("minimise", "recheck")]
     return {
