@@ -59,3 +59,21 @@ def test_engines_lists_capabilities_and_fit(runner):
     assert "no: lacks cond-eff" in rows["fast-downward-opt"]
     assert "ignores" in rows["fast-downward"] and "ignores" in rows["enhsp"]
     assert rows["fd-hmax"].rstrip("│ ").endswith("yes")
+
+
+def test_explain_refuses_a_planner_that_ignores_costs_at_the_virtual_stages(runner):
+    """Stage 0 may use it (the solvable task is solved); after a stage-0 "no plan", exit 3
+    with the cost-aware planners named."""
+    d, p = template("rooms-solvable")
+    result = runner.invoke(app, ["explain", str(d), str(p), "-p", "fast-downward"])
+    assert result.exit_code == 0 and "solved (stage 0, planner fast-downward)" in result.stdout
+    d, p = template("rooms-case1")
+    result = runner.invoke(app, ["explain", str(d), str(p), "-p", "fast-downward"])
+    assert result.exit_code == 3, result.output
+    assert "ignores action costs" in result.stderr and "fd-greedy" in result.stderr
+    assert "Traceback" not in result.output
+
+
+def test_engines_says_what_auto_means_for_explain(runner):
+    result = runner.invoke(app, ["engines"])
+    assert "for `explain` (--mode fast), fast-downward at stage 0 and fd-greedy" in result.stdout
