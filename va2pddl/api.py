@@ -101,8 +101,7 @@ def plan(
     outcome = solve(to_up(task, name=name), p, timeout)
     cost = None
     if outcome.plan is not None:
-        costs = {a.name: a.cost for a in task.domain.actions}
-        cost = sum(costs[s.action] for s in outcome.plan)
+        cost = task.plan_cost(outcome.plan)
     return PlanResult(outcome, cost)
 
 

@@ -104,8 +104,7 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
             for s in run.plan
         )
     unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
-    costs = {a.name: a.cost for a in task.domain.actions + vset.all}
-    lines = _text(run, plan or (), vset, costs)
+    lines = _text(run, plan or (), vset, task)
     lines.append(trust(run))
     return Explanation(
         run.verdict,
@@ -147,9 +146,9 @@ def trust(run: Run) -> str:
     return "trust: " + "; ".join(parts)
 
 
-def _text(run: Run, plan, vset: VirtualSet, costs) -> list[str]:
+def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
     if run.verdict == "solved":
-        cost = sum(costs[s.action] for s in plan) if plan else 0
+        cost = task.plan_cost(plan, vset.all)
         n = len(run.plan or ())
         return [f"solved at stage 0 with normal actions only: {n} steps, cost {cost}"]
     if run.verdict == "unexplained":

@@ -18,6 +18,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from importlib.resources import files
 from pathlib import Path
 
@@ -26,7 +27,7 @@ from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
 from .engines.up_inside import kill_group
-from .model import Problem, Task
+from .model import Task
 from .pddl import to_up
 
 _ATOM = re.compile(r"^Atom ([^(]+)\((.*)\)$")
@@ -43,7 +44,7 @@ def relaxed_reachable(
     or ran out of time: then nothing is pruned), and the seconds the translator took."""
     assert task.problem is not None
     p = task.problem
-    empty_goal = Task(task.domain, Problem(p.objects, p.init, ()))
+    empty_goal = Task(task.domain, replace(p, goal=()))
     up_problem = to_up(empty_goal, task.domain.actions, name="reach")
     writer = PDDLWriter(up_problem)
     with tempfile.TemporaryDirectory(prefix="va2pddl-reach-") as tmp:

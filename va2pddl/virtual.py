@@ -9,7 +9,7 @@ from functools import cached_property
 
 from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, conjuncts
 from .errors import Va2pddlError
-from .model import FULL, SEMI, Action, Domain, Predicate, Problem, Target, Task
+from .model import FULL, SEMI, Action, Domain, Predicate, Target, Task
 
 #: the step bound N when --max-steps is not given: max(MIN_STEPS, STEPS_PER_OBJECT * objects)
 MIN_STEPS = 100
@@ -209,6 +209,6 @@ def _guard(task, virtual, prefix, names, facts, negated: bool):
             v = replace(v, precondition=And((v.precondition, Not(atom) if negated else atom)))
         actions.append(v)
     extra = tuple(f for fs in facts.values() for f in fs)
-    problem = Problem(task.problem.objects, task.problem.init + extra, task.problem.goal)
+    problem = replace(task.problem, init=task.problem.init + extra)
     domain = Domain(tuple(preds), task.domain.actions, task.domain.constants)
     return Task(domain, problem), tuple(actions)

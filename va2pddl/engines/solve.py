@@ -171,7 +171,8 @@ def _relevant_part(problem: Problem, plan) -> Problem:
     names = {f.fluent().name for x in exprs for f in env.free_vars_extractor.get(x)}
     part = SparseProblem(problem.name, env)
     for f in problem.fluents:
-        part.add_fluent(f, default_initial_value=False)
+        if f.type.is_bool_type():  # a cost function is read by no action's condition
+            part.add_fluent(f, default_initial_value=False)
     part.add_objects(problem.all_objects)
     for a in used:
         part.add_action(a)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from ..dsl.syntax import Add, And, Atom, Del, Effect, Formula, Not, Or, When, atoms_of
+from ..dsl.syntax import Add, And, Atom, Const, Del, Effect, Formula, Not, Or, When, atoms_of
 from ..errors import Span
 
 NORMAL, SEMI, FULL = "normal", "semi", "full"
@@ -62,6 +62,9 @@ class Action:
     kind: str = NORMAL
     span: Span | None = field(default=None, compare=False, repr=False)
     target: Target | None = None
+    # A cost read from a static numeric function, `(increase (total-cost) (f ?a ?b))`: the
+    # term f(?a, ?b); `cost` is then the largest value f takes in the problem (C's share).
+    cost_term: Atom | None = None
 
     def literal_effects(self) -> tuple[tuple[Atom, bool], ...]:
         """Every (atom, polarity) the action may produce, conditional effects included."""
@@ -97,12 +100,30 @@ class Problem:
     objects: tuple[str, ...]
     init: tuple[Atom, ...]  # in file order, without repeats
     goal: tuple[Atom | Not, ...]
+    # the values of the static numeric functions that action costs read: f(a, b) = 7
+    values: tuple[tuple[Atom, int], ...] = ()
 
 
 @dataclass(frozen=True)
 class Task:
     domain: Domain
     problem: Problem | None = None
+
+    def step_cost(self, action: Action, args: tuple[str, ...]) -> int:
+        """The cost of one ground step: its function's value, or the action's cost."""
+        if action.cost_term is None or self.problem is None:
+            return action.cost
+        binding = dict(zip(action.params, args, strict=True))
+        ground = Atom(
+            action.cost_term.pred,
+            tuple(Const(binding.get(str(t), str(t))) for t in action.cost_term.args),
+        )
+        return dict(self.problem.values).get(ground, action.cost)
+
+    def plan_cost(self, steps, actions: tuple[Action, ...] = ()) -> int:
+        """The cost of a plan of Steps over the domain's actions and `actions`."""
+        by_name = {a.name: a for a in self.domain.actions + tuple(actions)}
+        return sum(self.step_cost(by_name[s.action], s.args) for s in steps)
 
     @property
     def objects(self) -> tuple[str, ...]:

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from unified_planning.model import Problem as UPProblem
 
 from ..engines import PLANNERS, Outcome, Planner
 from ..errors import PlannerChoiceError
-from ..model import FULL, SEMI, Action, Problem, Task
+from ..model import FULL, SEMI, Action, Task
 from ..pddl import to_up
 from ..reach import relaxed_reachable
 from ..virtual import Ground, VirtualSet, allow_only, disable
@@ -89,7 +89,7 @@ class Caller:
         actions."""
         assert self.task.problem is not None
         p = self.task.problem
-        base = Task(self.task.domain, Problem(p.objects, p.init, goal))
+        base = Task(self.task.domain, replace(p, goal=goal))
         task, kept = allow_only(base, self.virtual.all, allowed)
         return self.call(stage, goal, task, self.task.domain.actions + kept, purpose)
 
@@ -150,7 +150,7 @@ class Caller:
     def _task_for(self, kinds, goal: Goal, base: Task, virtual, disable_goal: bool):
         assert base.problem is not None
         p = base.problem
-        task = Task(base.domain, Problem(p.objects, p.init, goal))
+        task = Task(base.domain, replace(p, goal=goal))
         kept = tuple(a for a in virtual if a.kind in kinds)
         if disable_goal:
             task, kept = disable(task, kept, goal)

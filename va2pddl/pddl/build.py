@@ -73,6 +73,14 @@ def to_up(task: Task, actions: Sequence[Action] | None = None, name: str = "task
     }
     for f in fluents.values():
         problem.add_fluent(f, default_initial_value=False)
+    # static numeric functions that action costs read (their values set below)
+    functions = {}
+    for a in task.domain.actions if actions is None else actions:
+        t = a.cost_term
+        if t is not None and t.pred not in functions:
+            params = [up.model.Parameter(f"x{i}", obj, env) for i in range(len(t.args))]
+            functions[t.pred] = Fluent(t.pred, tm.IntType(), params, env)
+            problem.add_fluent(functions[t.pred])
     objects = {o: Object(o, obj, env) for o in task.objects}
     problem.add_objects(objects.values())
 
@@ -115,11 +123,18 @@ def to_up(task: Task, actions: Sequence[Action] | None = None, name: str = "task
             else:
                 ua.add_effect(atom(e.atom, scope), isinstance(e, Add))
         problem.add_action(ua)
-        costs[ua] = em.Int(a.cost)
+        if a.cost_term is not None:
+            costs[ua] = functions[a.cost_term.pred](*(term(t, scope) for t in a.cost_term.args))
+        else:
+            costs[ua] = em.Int(a.cost)
     problem.add_quality_metric(MinimizeActionCosts(costs, environment=env))
     if task.problem is not None:
         for fact in task.problem.init:
             problem.set_initial_value(atom(fact, {}), True)
+        for fact, value in task.problem.values:
+            if fact.pred in functions:
+                args = (objects[t.name] for t in fact.args)
+                problem.set_initial_value(functions[fact.pred](*args), em.Int(value))
         for g in task.problem.goal:
             problem.add_goal(formula(g, {}))
     return problem

@@ -180,6 +180,8 @@ class _Converter:
             self.init_facts = {
                 self._atom(f, {}) for f, v in up.explicit_initial_values.items() if v.is_true()
             }
+        self.cost_functions = self._cost_functions()
+        self.values = self._values()
         self._check_numeric()
         self._type_predicates()
 
@@ -188,7 +190,7 @@ class _Converter:
     def task(self, constants: tuple[str, ...]) -> Task:
         actions = tuple(self._action(a) for a in self.up.actions)
         changed = {atom.pred for a in actions for atom, _ in a.literal_effects()}
-        fluents = [f for f in self.up.fluents if f.name != TOTAL_COST]
+        fluents = [f for f in self.up.fluents if f.type.is_bool_type()]
         statics = [
             Predicate(self.names(f.name), f.arity, True, span=self.names.span(f.name))
             for f in fluents
@@ -227,7 +229,8 @@ class _Converter:
             return Task(domain)
         constant_set = set(constants)
         objects = tuple(self.names(o) for o in self.objects if o not in constant_set)
-        return Task(domain, Problem(objects, self._init(), self._goal()))
+        values = tuple(self.values.items())
+        return Task(domain, Problem(objects, self._init(), self._goal(), values))
 
     def _init(self) -> tuple[Atom, ...]:
         facts: dict[Atom, None] = {}
@@ -268,6 +271,7 @@ class _Converter:
         scope: dict[str, Term] = {p.name: Var(v) for p, v in zip(a.parameters, params, strict=True)}
         typed = [self._type_atom(p.type, scope[p.name]) for p in a.parameters]
         pre = [self._formula(c, scope) for c in a.preconditions]
+        cost, cost_term = self._cost(a, scope)
         effects: list[Effect] = [
             self._effect(e, scope, a.name)
             for e in a.effects
@@ -278,8 +282,9 @@ class _Converter:
             params,
             And(tuple(c for f in [*typed, *pre] if f is not None for c in conjuncts(f))),
             tuple(effects),
-            self._cost(a),
+            cost,
             span=span,
+            cost_term=cost_term,
         )
 
     def _effect(self, e, scope: dict[str, Term], action: str) -> Effect:
@@ -300,25 +305,62 @@ class _Converter:
         condition = self._formula(e.condition, inner)
         return When((simple,), And(guards + (condition,)) if guards else condition, forall)
 
-    def _cost(self, a) -> int:
+    def _cost_expression(self, a) -> FNode | None:
+        """The cost of action `a` as UP read it, or None when the task has no costs."""
         metrics = [m for m in self.up.quality_metrics if isinstance(m, MinimizeActionCosts)]
         if metrics:
-            cost = metrics[0].get_action_cost(a)
-        elif any(f.name == TOTAL_COST for f in self.up.fluents):
+            return metrics[0].get_action_cost(a)
+        if any(f.name == TOTAL_COST for f in self.up.fluents):
             # Costs without `(:metric minimize (total-cost))`: UP keeps the fluent, so the
             # cost is read off the action's `(increase (total-cost) n)`.
-            cost = next((e.value for e in a.effects if e.fluent.fluent().name == TOTAL_COST), None)
-        else:
-            return 1  # no action costs: every step counts one, as PDDL measures plan length
+            increase = (e.value for e in a.effects if e.fluent.fluent().name == TOTAL_COST)
+            return next(increase, None) or environment().expression_manager.Int(0)
+        return None
+
+    def _cost_functions(self) -> set[str]:
+        """The numeric functions that action costs read: `(increase (total-cost) (f ?a))`,
+        as the action-costs requirement of the competitions since 2008 writes them."""
+        found = set()
+        for a in self.up.actions:
+            cost = self._cost_expression(a) if hasattr(a, "preconditions") else None
+            if cost is not None and cost.is_fluent_exp():
+                found.add(cost.fluent().name)
+        changed = {e.fluent.fluent().name for a in self.up.actions for e in a.effects}
+        return found - changed
+
+    def _values(self) -> dict[Atom, int]:
+        """The values of the cost functions in the initial state: whole numbers of at least 0."""
+        values = {}
+        for fluent, value in self.up.explicit_initial_values.items():
+            if fluent.fluent().name not in self.cost_functions:
+                continue
+            number = value.constant_value() if value.is_constant() else None
+            if number is None or number < 0 or int(number) != number:
+                raise Va2pddlError(
+                    f"{fluent}: an action cost must be a whole number of at least 0, not {value}",
+                    self._span(self.psrc, self.names(fluent.fluent().name)),
+                )
+            values[self._atom(fluent, {})] = int(number)
+        return values
+
+    def _cost(self, a, scope: dict[str, Term]) -> tuple[int, Atom | None]:
+        """The action's cost and cost term: a constant, or the cost function's term with
+        the largest value it takes as the cost (C of the virtual actions is the largest
+        ground cost)."""
+        cost = self._cost_expression(a)
         if cost is None:
-            return 0
+            return 1, None  # no action costs: every step counts one, as plan length
+        if cost.is_fluent_exp() and cost.fluent().name in self.cost_functions:
+            term = self._atom(cost, scope)
+            mine = [v for f, v in self.values.items() if f.pred == term.pred]
+            return max(mine, default=1), term
         if not cost.is_int_constant() or cost.constant_value() < 0:
             raise Va2pddlError(
-                f"action {self.names(a.name)}: its cost must be a constant whole number "
-                f"of at least 0, not {cost}",
+                f"action {self.names(a.name)}: its cost must be a whole number of at least "
+                f"0 or a static numeric function, not {cost}",
                 self.names.span(a.name),
             )
-        return int(cost.constant_value())
+        return int(cost.constant_value()), None
 
     # -- formulas ---------------------------------------------------------------------
 
@@ -404,7 +446,7 @@ class _Converter:
 
     def _check_numeric(self) -> None:
         for f in self.up.fluents:
-            if not f.type.is_bool_type() and f.name != TOTAL_COST:
+            if not f.type.is_bool_type() and f.name not in (TOTAL_COST, *self.cost_functions):
                 raise Va2pddlError(
                     f"numeric fluent {self.names(f.name)} is not supported; only (total-cost) "
                     f"for action costs is",

@@ -1,0 +1,16 @@
+; No action loads a parcel. Parcels carried by vans over roads of given lengths; a drive costs the road's length
+; (a static numeric function, as the action-costs requirement writes costs).
+(define (domain roads)
+  (:requirements :typing :action-costs)
+  (:types place locatable - object vehicle parcel - locatable)
+  (:predicates (road ?a ?b - place) (at ?x - locatable ?p - place)
+               (loaded ?c - parcel ?v - vehicle))
+  (:functions (road-length ?a ?b - place) - number (total-cost) - number)
+  (:action drive
+    :parameters (?v - vehicle ?a ?b - place)
+    :precondition (and (at ?v ?a) (road ?a ?b))
+    :effect (and (not (at ?v ?a)) (at ?v ?b) (increase (total-cost) (road-length ?a ?b))))
+  (:action unload
+    :parameters (?c - parcel ?v - vehicle ?p - place)
+    :precondition (and (loaded ?c ?v) (at ?v ?p))
+    :effect (and (not (loaded ?c ?v)) (at ?c ?p) (increase (total-cost) 1))))

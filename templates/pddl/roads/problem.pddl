@@ -1,0 +1,13 @@
+; The short way from depot to market passes the farm (3 + 4); the direct road is 9 long.
+(define (problem roads-1)
+  (:domain roads)
+  (:objects depot farm market - place van1 - vehicle crate1 - parcel)
+  (:init (at van1 depot) (at crate1 depot)
+         (road depot farm) (road farm depot) (road farm market) (road market farm)
+         (road depot market) (road market depot)
+         (= (road-length depot farm) 3) (= (road-length farm depot) 3)
+         (= (road-length farm market) 4) (= (road-length market farm) 4)
+         (= (road-length depot market) 9) (= (road-length market depot) 9)
+         (= (total-cost) 0))
+  (:goal (at crate1 market))
+  (:metric minimize (total-cost)))

@@ -1,0 +1,13 @@
+; Every road leads back to the depot, none away from it: the van never leaves.
+(define (problem roads-1)
+  (:domain roads)
+  (:objects depot farm market - place van1 - vehicle crate1 - parcel)
+  (:init (at van1 depot) (at crate1 depot)
+         (road farm depot) (road market farm)
+         (road market depot)
+         (= (road-length depot farm) 3) (= (road-length farm depot) 3)
+         (= (road-length farm market) 4) (= (road-length market farm) 4)
+         (= (road-length depot market) 9) (= (road-length market depot) 9)
+         (= (total-cost) 0))
+  (:goal (at crate1 market))
+  (:metric minimize (total-cost)))
