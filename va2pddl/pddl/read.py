@@ -50,6 +50,7 @@ from ..errors import Source, Span, Va2pddlError, read_source
 from ..model import Action, Domain, Predicate, Problem, Task
 from .build import environment
 from .infer import requirement
+from .normalize import normalize, up_name
 
 #: the numeric fluent of PDDL's action costs, the one number va2pddl reads
 TOTAL_COST = "total-cost"
@@ -67,7 +68,7 @@ UNSUPPORTED = {
     ":method": "HTN methods are not supported",
     ":task": "HTN tasks are not supported",
 }
-_TOKEN = re.compile(r";[^\n]*|[?:]?[A-Za-z][\w\-]*")
+_TOKEN = re.compile(r";[^\n]*|[?:]?[A-Za-z][^\s();]*")
 _TITLES = ("domain", "problem", ":domain")
 
 
@@ -90,7 +91,7 @@ class _Names:
         for src in sources:
             previous = ""
             for token, span in _tokens(src):
-                key = token.lower()
+                key = up_name(token).lower()
                 # The domain's and problem's own names are no names of the task.
                 if key not in names.written and previous not in _TITLES:
                     names.written[key] = token.lstrip("?")
@@ -116,8 +117,9 @@ def read_pddl(domain: str | Path, problem: str | Path | None = None) -> Task:
     sources = (dsrc,) if psrc is None else (dsrc, psrc)
     for src in sources:
         _refuse_unsupported(src)
-    up_domain = _parse(dsrc, None)
-    up_task = _parse(dsrc, psrc) if psrc is not None else up_domain
+    dtext, ptext = normalize(dsrc.text, psrc.text if psrc is not None else None)
+    up_domain = _parse(dsrc, dtext)
+    up_task = _parse(dsrc, dtext, psrc, ptext) if psrc is not None else up_domain
     names = _Names.of(*sources)
     return _Converter(up_task, names, dsrc, psrc).task(
         constants=tuple(o.name for o in up_domain.all_objects)
@@ -145,13 +147,16 @@ def _refuse_unsupported(src: Source) -> None:
             )
 
 
-def _parse(domain: Source, problem: Source | None) -> UPProblem:
-    """UP's PDDLReader on the texts; a parse error is reported in the file it belongs to."""
+def _parse(
+    domain: Source, dtext: str, problem: Source | None = None, ptext: str | None = None
+) -> UPProblem:
+    """UP's PDDLReader on the normalized texts; a parse error is reported in the file it
+    belongs to (normalize keeps the lines)."""
     reader = PDDLReader(environment())
     try:
-        if problem is None:
-            return reader.parse_problem_string(domain.text)
-        return reader.parse_problem_string(domain.text, problem.text)
+        if problem is None or ptext is None:
+            return reader.parse_problem_string(dtext)
+        return reader.parse_problem_string(dtext, ptext)
     except Exception as e:  # the reader raises pyparsing, UP and plain Python errors alike
         src = domain if problem is None else problem
         line, column = getattr(e, "lineno", None), getattr(e, "col", None)

@@ -1,0 +1,230 @@
+"""normalize(domain, problem) -> the texts for UP's PDDLReader, for PDDL that Fast
+Downward reads and UP's reader does not.
+
+Each rewrite keeps every line where it was, so that a position in a message is still the
+file's (a column can move on a line that a rewrite touched):
+ 1. A name with a character UP's reader does not take (`task-c0.5-s7`: Fast Downward takes
+    any character but blanks, parentheses and `;`) gets `_` for it; `up_name` is the
+    mapping, which the reader also uses to give back the name as written.
+ 2. `(:constants ...)` after `(:predicates ...)` (legal PDDL, as in bag-gripper) moves in
+    front of it, joined onto that line.
+ 3. `(either t1 t2 ...)` as a type in a predicate's declaration becomes `object`: a wider
+    signature changes nothing, since each action's parameters keep their own types.
+ 4. A name that the domain's actions use as a constant but that only the problem declares
+    (tyreworld's `wrench`) becomes a domain constant of its type, and leaves the
+    problem's objects.
+ 5. A type declared twice, once under `object` and once under another type (storage's
+    `area`), keeps the narrower declaration.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+_NAME_CHARS = re.compile(r"[^A-Za-z0-9_\-?:]")
+_ATOM = re.compile(r";[^\n]*|[()]|[^\s()]+")
+_KEYWORDS = {
+    "and", "or", "not", "imply", "forall", "exists", "when", "increase", "decrease",
+    "assign", "scale-up", "scale-down", "either", "-", "=", "<", ">", "<=", ">=", "+", "*", "/",
+}  # fmt: skip
+
+
+def up_name(token: str) -> str:
+    """The name UP's reader gets for a name of the file."""
+    return _NAME_CHARS.sub("_", token)
+
+
+@dataclass
+class _Node:
+    """A parenthesised list, or a name, with its offsets in the text."""
+
+    start: int
+    end: int  # one past the last character
+    text: str = ""  # a name's text
+    items: list[_Node] = field(default_factory=list)
+
+    @property
+    def head(self) -> str:
+        return self.items[0].text.lower() if self.items and not self.items[0].items else ""
+
+
+def _parse(text: str) -> list[_Node]:
+    stack: list[_Node] = [_Node(0, len(text))]
+    for m in _ATOM.finditer(text):
+        tok = m.group()
+        if tok.startswith(";"):
+            continue
+        if tok == "(":
+            stack.append(_Node(m.start(), -1))
+        elif tok == ")":
+            if len(stack) == 1:
+                return []  # unbalanced: UP's reader reports it
+            node = stack.pop()
+            node.end = m.end()
+            stack[-1].items.append(node)
+        else:
+            stack[-1].items.append(_Node(m.start(), m.end(), tok))
+    return stack[0].items if len(stack) == 1 else []
+
+
+def _sections(text: str) -> list[_Node]:
+    top = _parse(text)
+    define = next((n for n in top if n.head == "define"), None)
+    return [] if define is None else define.items[1:]
+
+
+def _blank(text: str, start: int, end: int) -> str:
+    """The text with [start, end) turned to spaces, its line breaks kept."""
+    return text[:start] + re.sub(r"[^\n]", " ", text[start:end]) + text[end:]
+
+
+def _insert_before(text: str, at: int, piece: str) -> str:
+    """`piece` (on one line) inserted at offset `at`."""
+    return text[:at] + " ".join(piece.split()) + " " + text[at:]
+
+
+def _names(text: str) -> str:
+    """Rewrite 1, name by name, keeping the length of each."""
+
+    def one(m: re.Match) -> str:
+        tok = m.group()
+        name = tok.lstrip("?:")
+        return up_name(tok) if name[:1].isalpha() else tok  # not numbers, `<=`, comments
+
+    return _ATOM.sub(one, text)
+
+
+def _constants_first(domain: str) -> str:
+    """Rewrite 2."""
+    sections = _sections(domain)
+    heads = [s.head for s in sections]
+    if ":constants" not in heads or ":predicates" not in heads:
+        return domain
+    consts, preds = sections[heads.index(":constants")], sections[heads.index(":predicates")]
+    if consts.start < preds.start:
+        return domain
+    piece = domain[consts.start : consts.end]
+    return _insert_before(_blank(domain, consts.start, consts.end), preds.start, piece)
+
+
+def _no_either_in_predicates(domain: str) -> str:
+    """Rewrite 3, from the end of the text so that earlier offsets stay true."""
+    sections = _sections(domain)
+    preds = next((s for s in sections if s.head == ":predicates"), None)
+    if preds is None:
+        return domain
+    eithers = [n for p in preds.items for n in p.items if n.head == "either"]
+    for n in sorted(eithers, key=lambda n: -n.start):
+        domain = domain[: n.start] + "object".ljust(n.end - n.start) + domain[n.end :]
+    return domain
+
+
+def _typed(items: list[_Node]) -> list[tuple[_Node, str]]:
+    """A typed list `a b - t c` as (name node, type); `object` where none is given."""
+    out = []
+    for names, end in _groups(items):
+        last = next((n for n in items if n.end == end), None)
+        kind = last.text if last is not None and last not in names and last.text else "object"
+        out += [(n, kind) for n in names]
+    return out
+
+
+def _blank_names(text: str, items: list[_Node], drop: set[int]) -> str:
+    """Blank the names of a typed list whose ids are in `drop`, and a group's type where
+    all of its names go (from the end, so that earlier offsets stay true)."""
+    for names, end in reversed(_groups(items)):
+        gone = [n for n in names if id(n) in drop]
+        if gone and len(gone) == len(names):
+            text = _blank(text, names[0].start, end)
+        else:
+            for n in reversed(gone):
+                text = _blank(text, n.start, n.end)
+    return text
+
+
+def _one_declaration_a_type(domain: str) -> str:
+    """Rewrite 5: a type declared twice (storage: `area - object` and `area - surface`)
+    keeps the declaration under a type other than `object`, the narrower one."""
+    types = next((s for s in _sections(domain) if s.head == ":types"), None)
+    if types is None:
+        return domain
+    typed = _typed(types.items[1:])
+    parents: dict[str, list[tuple[_Node, str]]] = {}
+    for n, t in typed:
+        parents.setdefault(n.text.lower(), []).append((n, t))
+    drop = set()
+    for decls in parents.values():
+        narrower = [d for d in decls if d[1].lower() != "object"]
+        if len(decls) > 1 and len(narrower) == 1:
+            drop |= {id(n) for n, t in decls if t.lower() == "object"}
+    return _blank_names(domain, types.items[1:], drop) if drop else domain
+
+
+def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str]:
+    """Rewrite 4."""
+    sections = _sections(domain)
+    psections = _sections(problem)
+    objects = next((s for s in psections if s.head == ":objects"), None)
+    if objects is None:
+        return domain, problem
+    declared = {n.text.lower() for s in sections if s.head == ":constants" for n in s.items[1:]}
+    heads = {
+        p.items[0].text.lower()
+        for s in sections
+        if s.head in (":predicates", ":functions")
+        for p in s.items[1:]
+        if p.items
+    }
+    used: set[str] = set()
+
+    def walk(n: _Node) -> None:
+        if n.items and n.head in heads:
+            used.update(a.text.lower() for a in n.items[1:] if a.text and a.text[0] != "?")
+        for child in n.items:
+            walk(child)
+
+    for s in sections:
+        if s.head == ":action":
+            walk(s)
+    typed = _typed(objects.items[1:])
+    move = [(n, t) for n, t in typed if n.text.lower() in used - declared - _KEYWORDS]
+    if not move:
+        return domain, problem
+    piece = "(:constants " + " ".join(f"{n.text} - {t}" for n, t in move) + ")"
+    existing = next((s for s in sections if s.head == ":constants"), None)
+    preds = next((s for s in sections if s.head == ":predicates"), None)
+    if existing is not None:
+        inside = " " + " ".join(f"{n.text} - {t}" for n, t in move)
+        domain = domain[: existing.end - 1] + inside + domain[existing.end - 1 :]
+    elif preds is not None:
+        domain = _insert_before(domain, preds.start, piece)
+    else:
+        return domain, problem
+    # take them out of the problem's objects, and a type whose names all left with them
+    return domain, _blank_names(problem, objects.items[1:], {id(n) for n, _ in move})
+
+
+def _groups(items: list[_Node]) -> list[tuple[list[_Node], int]]:
+    """A typed list as its groups: the names of one type, and where the group ends."""
+    out: list[tuple[list[_Node], int]] = []
+    names: list[_Node] = []
+    i = 0
+    while i < len(items):
+        if items[i].text == "-" and i + 1 < len(items):
+            out.append((names, items[i + 1].end))
+            names, i = [], i + 2
+            continue
+        names.append(items[i])
+        i += 1
+    if names:
+        out.append((names, names[-1].end))
+    return out
+
+
+def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
+    """The domain and problem texts with rewrites 1 to 4 applied."""
+    domain = _one_declaration_a_type(_no_either_in_predicates(_constants_first(_names(domain))))
+    if problem is None:
+        return domain, None
+    return _constants_the_problem_declares(domain, _names(problem))
