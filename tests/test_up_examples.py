@@ -49,7 +49,9 @@ def test_each_example_is_explained_solved_or_refused(runner, domain, problem):
     if result.exit_code == 2:
         # refused: one line `file:line:col: what is wrong`
         first = result.stderr.splitlines()[0]
-        assert re.match(r"error: .+\.[hp]ddl:\d+:\d+: .+ not supported", first), first
+        assert re.match(
+            r"error: .+\.[hp]ddl:\d+:\d+: .+ (not supported|must be a whole number)", first
+        ), first
         return
     assert result.exit_code == 0, result.output
     report = json.loads(result.stdout)

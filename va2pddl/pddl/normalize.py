@@ -49,7 +49,15 @@ class _Node:
         return self.items[0].text.lower() if self.items and not self.items[0].items else ""
 
 
-def _parse(text: str) -> list[_Node]:
+class Unbalanced(Exception):
+    """A parenthesis without its partner, at `offset` of the domain's or problem's text."""
+
+    def __init__(self, which: str, offset: int, what: str):
+        super().__init__(what)
+        self.which, self.offset = which, offset
+
+
+def _parse(text: str, which: str = "domain") -> list[_Node]:
     stack: list[_Node] = [_Node(0, len(text))]
     for m in _ATOM.finditer(text):
         tok = m.group()
@@ -59,17 +67,21 @@ def _parse(text: str) -> list[_Node]:
             stack.append(_Node(m.start(), -1))
         elif tok == ")":
             if len(stack) == 1:
-                return []  # unbalanced: UP's reader reports it
+                raise Unbalanced(which, m.start(), "this `)` closes nothing")
             node = stack.pop()
             node.end = m.end()
             stack[-1].items.append(node)
         else:
             stack[-1].items.append(_Node(m.start(), m.end(), tok))
-    return stack[0].items if len(stack) == 1 else []
+    if len(stack) > 1:
+        opened = text.count("\n", 0, stack[-1].start) + 1
+        end = len(text.rstrip())
+        raise Unbalanced(which, end, f"expected `)`: the `(` of line {opened} is never closed")
+    return stack[0].items
 
 
-def _sections(text: str) -> list[_Node]:
-    top = _parse(text)
+def _sections(text: str, which: str = "domain") -> list[_Node]:
+    top = _parse(text, which)
     define = next((n for n in top if n.head == "define"), None)
     return [] if define is None else define.items[1:]
 
@@ -164,7 +176,7 @@ def _one_declaration_a_type(domain: str) -> str:
 def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str]:
     """Rewrite 4."""
     sections = _sections(domain)
-    psections = _sections(problem)
+    psections = _sections(problem, "problem")
     objects = next((s for s in psections if s.head == ":objects"), None)
     if objects is None:
         return domain, problem
@@ -223,7 +235,10 @@ def _groups(items: list[_Node]) -> list[tuple[list[_Node], int]]:
 
 
 def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
-    """The domain and problem texts with rewrites 1 to 4 applied."""
+    """The domain and problem texts with rewrites 1 to 5 applied. Raises Unbalanced."""
+    _parse(domain, "domain")
+    if problem is not None:
+        _parse(problem, "problem")
     domain = _one_declaration_a_type(_no_either_in_predicates(_constants_first(_names(domain))))
     if problem is None:
         return domain, None

@@ -50,7 +50,7 @@ from ..errors import Source, Span, Va2pddlError, read_source
 from ..model import Action, Domain, Predicate, Problem, Task
 from .build import environment
 from .infer import requirement
-from .normalize import normalize, up_name
+from .normalize import Unbalanced, normalize, up_name
 
 #: the numeric fluent of PDDL's action costs, the one number va2pddl reads
 TOTAL_COST = "total-cost"
@@ -117,7 +117,13 @@ def read_pddl(domain: str | Path, problem: str | Path | None = None) -> Task:
     sources = (dsrc,) if psrc is None else (dsrc, psrc)
     for src in sources:
         _refuse_unsupported(src)
-    dtext, ptext = normalize(dsrc.text, psrc.text if psrc is not None else None)
+    try:
+        dtext, ptext = normalize(dsrc.text, psrc.text if psrc is not None else None)
+    except Unbalanced as e:
+        src = dsrc if e.which == "domain" or psrc is None else psrc
+        line = src.text.count("\n", 0, e.offset) + 1
+        column = e.offset - (src.text.rfind("\n", 0, e.offset) + 1) + 1
+        raise Va2pddlError(f"PDDL syntax error: {e}", Span(src, line, column)) from None
     up_domain = _parse(dsrc, dtext)
     up_task = _parse(dsrc, dtext, psrc, ptext) if psrc is not None else up_domain
     names = _Names.of(*sources)
@@ -161,6 +167,10 @@ def _parse(
         src = domain if problem is None else problem
         line, column = getattr(e, "lineno", None), getattr(e, "col", None)
         message = getattr(e, "msg", None) or str(e) or type(e).__name__
+        where = re.search(r"From line: (\d+), col (\d+)", message)
+        if (line is None or column is None) and where is not None:
+            line, column = int(where.group(1)), int(where.group(2))
+            src = domain  # UP reports a name it does not know in the domain
         if line is None or column is None:
             raise Va2pddlError(f"cannot read this PDDL: {message}", Span(src, 1, 1)) from None
         raise Va2pddlError(f"PDDL syntax error: {message}", Span(src, line, column)) from None

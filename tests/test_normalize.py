@@ -1,0 +1,75 @@
+"""PDDL that Fast Downward reads and UP's reader does not: each rewrite of pddl/normalize.py
+on a small task written here, read end to end with a real planner, and the lines kept."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from va2pddl import api
+from va2pddl.errors import Va2pddlError
+from va2pddl.pddl.normalize import normalize
+
+DOMAIN = """(define (domain hall)
+  (:requirements :typing)
+  (:types spot thing - object tool - thing)
+  (:predicates (at ?t - thing ?s - spot) (free ?s - spot) (marked ?s - (either spot thing)))
+  (:constants lamp - thing)
+  (:action carry
+    :parameters (?t - thing ?a ?b - spot)
+    :precondition (and (at ?t ?a) (free ?b) (at key.2 ?a))
+    :effect (and (not (at ?t ?a)) (at ?t ?b) (marked ?b))))
+"""
+PROBLEM = """(define (problem hall-c0.5-s7)
+  (:domain hall)
+  (:objects s.1 s.2 - spot key.2 - tool)
+  (:init (at lamp s.1) (at key.2 s.1) (free s.2))
+  (:goal (at lamp s.2)))
+"""
+
+
+def write(tmp_path: Path, domain: str = DOMAIN, problem: str = PROBLEM) -> tuple[Path, Path]:
+    d, p = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
+    d.write_text(domain)
+    p.write_text(problem)
+    return d, p
+
+
+def test_every_rewrite_keeps_the_lines():
+    d, p = normalize(DOMAIN, PROBLEM)
+    assert d.count("\n") == DOMAIN.count("\n") and p.count("\n") == PROBLEM.count("\n")
+    lines = d.splitlines()
+    assert lines[3].lstrip().startswith("(:constants lamp - thing key_2 - tool)")
+    assert "(either" not in d and "(:constants" not in lines[4]
+    assert "hall-c0_5-s7" in p and "key_2 - tool" not in p  # moved to the domain
+
+
+def test_the_task_is_read_planned_and_named_as_written(tmp_path):
+    task = api.load(*write(tmp_path))
+    assert "key.2" in task.domain.constants and "s.1" in task.problem.objects
+    result = api.plan(task, "fast-downward-opt")
+    assert [str(s) for s in result.outcome.plan] == ["carry(lamp, s.1, s.2)"]
+
+
+def test_constants_after_predicates_and_a_type_declared_twice(tmp_path):
+    domain = DOMAIN.replace(
+        "(:types spot thing - object tool - thing)",
+        "(:types spot thing tool - object tool - thing)",
+    )
+    task = api.load(*write(tmp_path, domain))
+    e = api.explain(task)
+    assert e.status == "solved" and e.plan[0].args == ("lamp", "s.1", "s.2")
+
+
+def test_a_syntax_error_after_a_rewrite_is_still_at_its_line(tmp_path):
+    broken = PROBLEM.replace("(:goal (at lamp s.2)))", "(:goal (at lamp s.2))")
+    with pytest.raises(Va2pddlError) as err:
+        api.load(*write(tmp_path, problem=broken))
+    assert "problem.pddl:5:24: PDDL syntax error: expected `)`: the `(` of line 1" in str(err.value)
+
+
+def test_an_unreachable_goal_in_the_rewritten_task_is_explained(tmp_path):
+    problem = PROBLEM.replace("(free s.2)", "")
+    e = api.explain(api.load(*write(tmp_path, problem=problem)))
+    assert e.status != "unexplained" and "s.2" in e.text
