@@ -257,3 +257,23 @@ def test_compile_round_trips_and_keeps_the_virtual_operators(runner, tmp_path):
     assert len(back.domain.actions) == len(original.domain.actions) + len(vset.all)
     # the compiled task has the same optimal cost as the original (virtual steps cost more)
     assert api.plan(back).cost == api.plan(original).cost == 26
+
+
+def test_a_goal_predicate_that_no_action_changes_is_a_lack_of_action(tmp_path):
+    """Its only add effect removed, `lit` would be static, with no virtual action, and the
+    run would end unexplained; a goal predicate is dynamic, so the false goal atom is the
+    cause."""
+    (tmp_path / "d.pddl").write_text(
+        "(define (domain lights) (:requirements :typing) (:types light)"
+        " (:predicates (wired ?l - light) (lit ?l - light))"
+        " (:action wire :parameters (?l - light) :precondition (not (wired ?l))"
+        " :effect (wired ?l)))"
+    )
+    (tmp_path / "p.pddl").write_text(
+        "(define (problem one) (:domain lights) (:objects lamp1 - light)"
+        " (:init) (:goal (and (wired lamp1) (lit lamp1))))"
+    )
+    e = api.explain(api.load(tmp_path / "d.pddl", tmp_path / "p.pddl"))
+    assert (e.status, e.stage) == ("lack_of_action", 1)
+    assert [str(s) for s in e.virtual_steps] == ["full_e_lit(lamp1)"]
+    assert "no action makes lit(lamp1) true" in e.text

@@ -1,7 +1,8 @@
 """read_pddl(domain, problem) -> Task: a PDDL task, read with UP's PDDLReader, as a model.
 
 PDDL does not declare what the DSL declares by hand (paper Sec. 3), so it is found:
-static predicates are those in no action's effects, the rest are dynamic, and a dynamic
+static predicates are those in no action's effects and not in the goal, the rest are
+dynamic, and a dynamic
 predicate's requirement R comes from its parameters' types, or where a parameter is untyped
 from the unary static predicates that every action using that argument requires
 (`infer.requirement`).
@@ -205,6 +206,10 @@ class _Converter:
     def task(self, constants: tuple[str, ...]) -> Task:
         actions = tuple(self._action(a) for a in self.up.actions)
         changed = {atom.pred for a in actions for atom, _ in a.literal_effects()}
+        # A goal predicate is never static for the method: when no action changes it (its
+        # only add effect removed), a false goal atom is itself the cause, a lack of action.
+        goal = self._goal() if self.psrc is not None else ()
+        changed |= {(g.atom if isinstance(g, Not) else g).pred for g in goal}
         fluents = [f for f in self.up.fluents if f.type.is_bool_type()]
         statics = [
             Predicate(self.names(f.name), f.arity, True, span=self.names.span(f.name))
