@@ -72,13 +72,43 @@ def explain(domain: Path, problem: Path, timeout: float, mode: str) -> dict:
     }
 
 
+def table(rows: dict) -> str:
+    """The Markdown table of RESULTS.md."""
+    cols = ["task", "status", "wall s", "confirmed", "optimal", "minimal", "re-checks"]
+    cols += ["their s", "repeats", "robot", "unmarked variables", "reason"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + " --- |" * len(cols)]
+    for name, v in rows.items():
+        reason = v.get("reason") or (
+            f"refused: {v.get('error', '')}" if v["status"] == "refused" else ""
+        )
+        cells = [name, v["status"], v.get("wall")] + [
+            v.get(k, "-")
+            for k in (
+                "confirmed",
+                "optimal",
+                "minimal",
+                "checks",
+                "check_seconds",
+                "repeats",
+                "robot",
+            )
+        ]
+        cells += [len(v.get("unmarked_variables") or []), reason]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT)
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--mode", default="fast")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks/real/unsolvable.json")
+    ap.add_argument("--table", action="store_true", help="print the table of --out and stop")
     args = ap.parse_args()
+    if args.table:
+        print(table(json.loads(args.out.read_text(encoding="utf-8"))))
+        return 0
     rows = {}
     for d in sorted(p for p in args.folder.glob("*/*") if (p / "domain.pddl").exists()):
         name = f"{d.parent.name}/{d.name}"

@@ -27,13 +27,14 @@ def plan_verdict(task: Task, virtual: VirtualSet, plan: tuple[Step, ...], source
     kinds = [virtual.by_name[s.action].kind if s.action in virtual.by_name else None for s in plan]
     goals: tuple[Goal, ...] = (task.problem.goal,)
     common = Run("solved", 0, source, plan, goals, optimal=False, minimal=False, confirmed=False)
+    unasked = "the stage calls it rests on were not made; `--confirm` makes them"
     if FULL in kinds:
         both = SEMI in kinds
         verdict = "lack_of_action_and_layout" if both else "lack_of_action"
         note = "a candidate: it holds only if the task has no plan with the normal actions"
         if both:
             note += " nor with the full virtual actions alone"
-        return replace(common, verdict=verdict, stage=2 if both else 1, notes=(note,))
+        return replace(common, verdict=verdict, stage=2 if both else 1, notes=(note, unasked))
     if SEMI in kinds:
         step = plan[kinds.index(SEMI)]
         sub = (ground_effect(virtual.by_name[step.action], step.args),)
@@ -41,6 +42,7 @@ def plan_verdict(task: Task, virtual: VirtualSet, plan: tuple[Step, ...], source
             "a candidate layout problem: a lack of action may hide behind it unless the "
             "task has no plan with the full virtual actions alone",
             f"{show_goal(sub)} is the first subgoal; `va2pddl explain` follows the goal list",
+            unasked,
         )
         return replace(common, verdict="layout", stage=2, notes=notes, goal_list=goals + (sub,))
     return Run("solved", 0, source, plan=plan, goal_list=goals, confirmed=True, optimal=False)
@@ -79,5 +81,7 @@ def confirm(c: Caller, run: Run) -> Run:
     plan = Outcome("solved", run.planner, run.plan)
     r = minimise(c, run.stage, goal, plan, none_without_virtual=True)
     again = plan_verdict(c.task, c.virtual, r.outcome.plan or (), run.planner)
-    notes = ("confirmed by the stage calls below",) + again.notes[1:]
+    notes = ("confirmed by the stage calls below",) + tuple(
+        n for n in again.notes[1:] if "--confirm" not in n
+    )
     return replace(again, confirmed=True, minimal=r.minimal, notes=notes, calls=tuple(c.calls))
