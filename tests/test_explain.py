@@ -117,6 +117,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "static_unmet",
         "unknown_achievers",
         "needed_for",
+        "goal_subset",
         "reason",
         "notes",
         "calls",

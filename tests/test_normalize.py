@@ -40,7 +40,7 @@ def test_every_rewrite_keeps_the_lines():
     d, p = normalize(DOMAIN, PROBLEM)
     assert d.count("\n") == DOMAIN.count("\n") and p.count("\n") == PROBLEM.count("\n")
     lines = d.splitlines()
-    assert lines[3].lstrip().startswith("(:constants lamp - thing key_2 - tool)")
+    assert lines[3].lstrip().startswith("(:constants key_2 - tool lamp - thing)")
     assert "(either" not in d and "(:constants" not in lines[4]
     assert "hall-c0_5-s7" in p and "key_2 - tool" not in p  # moved to the domain
 
@@ -73,3 +73,23 @@ def test_an_unreachable_goal_in_the_rewritten_task_is_explained(tmp_path):
     problem = PROBLEM.replace("(free s.2)", "")
     e = api.explain(api.load(*write(tmp_path, problem=problem)))
     assert e.status != "unexplained" and "s.2" in e.text
+
+
+def test_comments_stay_comments_through_the_rewrites():
+    domain = DOMAIN.replace(
+        "(:constants lamp - thing)", "(:constants lamp - thing ; the only lamp (not moved)\n)"
+    ).replace(
+        "(:types spot thing - object tool - thing)", "(:types spot thing - object tool - thing);x"
+    )
+    d, _ = normalize(domain, PROBLEM)
+    assert d.count("\n") == domain.count("\n")
+    assert "(:constants key_2 - tool lamp - thing ) (:predicates" in d
+    assert ";x" in d
+
+
+def test_a_moved_name_takes_no_untyped_constant_with_it():
+    domain = DOMAIN.replace("(:constants lamp - thing)", "").replace(
+        "(:requirements :typing)", "(:requirements :typing) (:constants home)"
+    )
+    d, _ = normalize(domain, PROBLEM)
+    assert "(:constants key_2 - tool home)" in d

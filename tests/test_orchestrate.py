@@ -314,7 +314,8 @@ def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypa
         "relaxed_reachable",
         lambda task, limit: (frozenset([atom("robAt(room4)")]), 0.1),
     )
-    r, fake = run("rooms-case2", [NO, NO, plan(*TO_5), plan(*TO_4)], prune=True)
+    # the last plan came from a pruned call, so it is minimised (its one step is needed)
+    r, fake = run("rooms-case2", [NO, NO, plan(*TO_5), plan(*TO_4), NO], prune=True)
     assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
     assert [(c.goal, c.purpose) for c in r.calls] == [
         ("robAt(room5)", "stage"),
@@ -322,6 +323,7 @@ def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypa
         ("robAt(room5) [pruned]", "stage"),
         ("robAt(room5)", "unpruned"),
         ("robAt(room4) [pruned]", "stage"),
+        ("robAt(room4)", "minimise"),
     ]
     pruned = fake.seen[1]
     facts = {str(f) for f, v in pruned.explicit_initial_values.items() if v.is_true()}
@@ -346,3 +348,22 @@ def test_stage_0_may_take_another_planner():
     r = orch.orchestrate(c)
     assert [x.planner for x in r.calls] == ["fast-downward", "fd-hmax", "fd-hmax"]
     assert r.planner == "fd-hmax"
+
+
+def test_an_optimal_plan_of_a_pruned_call_is_not_taken_for_optimal(monkeypatch):
+    """A semi step switched off by the pruning might have been cheaper than the full step
+    the pruned plan takes, so the plan is re-checked as a greedy one would be."""
+    monkeypatch.setattr(
+        orch.calls,
+        "relaxed_reachable",
+        lambda task, limit: (frozenset([atom("robAt(room2)")]), 0.1),
+    )
+    r, fake = run(
+        "rooms-case1",
+        [NO, NO, plan("semi_e_handStatus(hand1, full)", *CASE1), NO, NO, plan(*CASE1)],
+        prune=True,
+    )
+    assert [c.purpose for c in r.calls if c.stage == 2] == [
+        "reachability", "stage", "recheck", "recheck", "minimise"
+    ]  # fmt: skip
+    assert r.verdict == "lack_of_action_and_layout" and r.optimal is False and r.minimal

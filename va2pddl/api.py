@@ -177,6 +177,7 @@ def explain(
     prune: bool | None = None,
     max_checks: int = MAX_CHECKS,
     solver: Solver = solve,
+    goal_subset: bool = False,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -184,7 +185,9 @@ def explain(
     with a satisficing planner and the virtual stages with fd-greedy under `auto`, and
     re-checks what fd-greedy's plans claim (`max_checks` extra calls at most). `prune`
     switches off the semi virtual actions of relaxed-reachable atoms for a first try
-    (reach.py); None: on in the fast mode only.
+    (reach.py); None: on in the fast mode only. `goal_subset`: before the virtual stages,
+    find the goal atoms that fail together and explain those (orchestrate/subset.py; off
+    by default: README, "Goal atoms that fail together").
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -203,5 +206,6 @@ def explain(
         progress,
         prune=(mode == "fast") if prune is None else prune,
         max_checks=max_checks,
+        goal_subset=goal_subset,
     )
     return explanation(orchestrate(caller), task, vset)

@@ -292,6 +292,14 @@ def explain_cmd(
             "virtual actions).",
         ),
     ] = MAX_CHECKS,
+    goal_subset: Annotated[
+        bool,
+        typer.Option(
+            "--goal-subset",
+            help="Before the virtual stages, find the goal atoms that fail together (with "
+            "stage-0 calls) and explain those.",
+        ),
+    ] = False,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
@@ -309,6 +317,7 @@ def explain_cmd(
             mode=mode.value,
             prune=prune,
             max_checks=max_checks,
+            goal_subset=goal_subset,
         )
     except Va2pddlError as exc:
         _fail(exc)

@@ -52,6 +52,7 @@ class Explanation:
     notes: tuple[str, ...] = ()
     unknown: tuple[str, ...] = ()  # achievers whose static check did not finish
     needed_for: tuple[str | None, ...] = ()  # the step that needs each later subgoal
+    goal_subset: tuple[str, ...] | None = None  # the goal atoms that fail together
 
     @property
     def limited(self) -> bool:
@@ -85,6 +86,7 @@ class Explanation:
             "goal_list": list(self.goal_list),
             "ring": None if self.ring is None else list(self.ring),
             "needed_for": list(self.needed_for),
+            "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "static_unmet": list(self.static_unmet),
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,
@@ -123,6 +125,7 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         run.notes,
         run.unknown,
         tuple(None if s is None else str(s) for s in run.needed_for),
+        None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
     )
 
 
@@ -180,7 +183,7 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
         lines.append(
             "semi virtual steps (an action has the effect, but the plan could not reach a "
             "state where it applies): "
-            + ", ".join(spaced(str(s)) + (f" (x{n})" if n > 1 else "") for s, n in semi)
+            + ", ".join(str(s) + (f" (x{n})" if n > 1 else "") for s, n in semi)
         )
     lines += [f"note: {n}" for n in run.notes]
     if run.unknown:

@@ -179,7 +179,7 @@ class _Context:
         args = [_value(t, theta) for t in atom.args]
         return None not in args and tuple(args) in self.facts.get(atom.pred, ())
 
-    def _join(self, atoms: list[Atom], theta: Binding) -> Iterator[Binding]:
+    def _join(self, atoms: list[Atom], theta: Binding, spend: bool = True) -> Iterator[Binding]:
         if not atoms:
             yield theta
             return
@@ -190,12 +190,13 @@ class _Context:
         rows, at = min(options, key=lambda o: len(o[0]))
         first, rest = atoms[at], atoms[:at] + atoms[at + 1 :]
         for row in rows:
-            self.spent += 1
-            if self.spent > MAX_BINDINGS:
-                raise _OutOfBudget
+            if spend:
+                self.spent += 1
+                if self.spent > MAX_BINDINGS:
+                    raise _OutOfBudget
             b = dict(theta)
             if all(_unify(t, v, b) for t, v in zip(first.args, row, strict=True)):
-                yield from self._join(rest, b)
+                yield from self._join(rest, b, spend)
 
     def _rows(self, atom: Atom, theta: Binding) -> list[tuple[str, ...]]:
         """The facts of atom's predicate that agree with its bound arguments."""
@@ -217,7 +218,8 @@ class _Context:
         unmet: list[Atom] = []
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
-            alone = [x for x in atoms if next(self._join([x], dict(theta)), None) is None]
+            # one atom at a time, through the index: cheap, and no part of the budget
+            alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
             unmet += [_fill(x, theta) for x in (alone or atoms) if _fill(x, theta) not in unmet]
         free = tuple(p for p in a.params if p not in theta)
         return Finding(

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from ..dsl.syntax import Add, And, Atom, Const, Del, Effect, Formula, Not, Or, When, atoms_of
+from ..dsl.syntax import Add, And, Atom, Const, Del, Effect, Formula, Not, Or, Var, When, atoms_of
 from ..errors import Span
 
 NORMAL, SEMI, FULL = "normal", "semi", "full"
@@ -116,7 +116,9 @@ class Task:
         binding = dict(zip(action.params, args, strict=True))
         ground = Atom(
             action.cost_term.pred,
-            tuple(Const(binding.get(str(t), str(t))) for t in action.cost_term.args),
+            tuple(
+                Const(binding[t.name]) if isinstance(t, Var) else t for t in action.cost_term.args
+            ),
         )
         return dict(self.problem.values).get(ground, action.cost)
 

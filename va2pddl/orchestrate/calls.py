@@ -58,6 +58,8 @@ class Caller:
     # (reach.py); a pruned call that finds no plan is made again without the pruning.
     prune: bool = False
     max_checks: int = MAX_CHECKS
+    # Before the virtual stages, find the goal atoms that fail together (subset.py).
+    goal_subset: bool = False
     calls: list[Call] = field(default_factory=list)
     _start: float = field(default_factory=time.perf_counter)
     _pruned: tuple[Task, tuple[Action, ...]] | None = None
@@ -76,8 +78,11 @@ class Caller:
         for i, (base, virtual) in enumerate(bases):
             task, actions = self._task_for(kinds, goal, base, virtual, disable_goal)
             pruned = i < len(bases) - 1
-            tag = purpose if i == 0 else "unpruned"
+            tag = "unpruned" if i > 0 and purpose == "stage" else purpose
             outcome = self.call(stage, goal, task, actions, tag, " [pruned]" if pruned else "")
+            if pruned and outcome.status == "solved":
+                # optimal in the pruned task only: a switched-off semi step might be cheaper
+                outcome = replace(outcome, optimal=False)
             if outcome.status != "unsolvable":
                 break
         return Attempt(outcome, task, actions)
@@ -91,7 +96,8 @@ class Caller:
         p = self.task.problem
         base = Task(self.task.domain, replace(p, goal=goal))
         task, kept = allow_only(base, self.virtual.all, allowed)
-        return self.call(stage, goal, task, self.task.domain.actions + kept, purpose)
+        o = self.call(stage, goal, task, self.task.domain.actions + kept, purpose)
+        return replace(o, optimal=False)  # optimal among the allowed steps only
 
     def checks_left(self) -> int:
         return self.max_checks - sum(c.purpose in ("minimise", "recheck") for c in self.calls)

@@ -15,7 +15,7 @@ from ..engines import Outcome, Step
 from ..model import FULL, SEMI, Task
 from ..virtual import VirtualSet, ground_effect
 from .calls import Caller
-from .checks import minimise
+from .checks import minimise, without_full
 from .run import Goal, Run, show_goal
 
 
@@ -66,22 +66,31 @@ def confirm(c: Caller, run: Run) -> Run:
         if o.status != "solved":
             note = f"not confirmed: the stage-{stage} call ended {o.status}"
             return replace(run, notes=(note,), calls=tuple(c.calls))
-        verdict = "solved" if stage == 0 else "lack_of_action"
         note = f"the stage-{stage} call found a plan, so the plan file's verdict does not hold"
+        if stage == 0:
+            return Run("solved", 0, o.planner, plan=o.plan, goal_list=(goal,),
+                       optimal=o.optimal, notes=(note,), calls=tuple(c.calls))  # fmt: skip
+        r = minimise(c, 1, goal, o, none_without_virtual=True)
         return Run(
-            verdict,
-            stage,
+            "lack_of_action",
+            1,
             o.planner,
-            plan=o.plan,
+            plan=r.outcome.plan,
             goal_list=(goal,),
-            optimal=o.optimal,
+            optimal=r.outcome.optimal,
+            minimal=r.minimal,
             notes=(note,),
             calls=tuple(c.calls),
         )
     plan = Outcome("solved", run.planner, run.plan)
+    sure, notes = True, ["confirmed by the stage calls below"]
+    if run.verdict == "lack_of_action_and_layout":
+        # a full step beside semi ones: is there a plan without any full step?
+        plan, sure, said = without_full(c, goal, plan)
+        notes.append(said)
     r = minimise(c, run.stage, goal, plan, none_without_virtual=True)
     again = plan_verdict(c.task, c.virtual, r.outcome.plan or (), run.planner)
-    notes = ("confirmed by the stage calls below",) + tuple(
-        n for n in again.notes[1:] if "--confirm" not in n
+    notes += [n for n in again.notes[1:] if "--confirm" not in n]
+    return replace(
+        again, confirmed=sure, minimal=r.minimal, notes=tuple(notes), calls=tuple(c.calls)
     )
-    return replace(again, confirmed=True, minimal=r.minimal, notes=notes, calls=tuple(c.calls))

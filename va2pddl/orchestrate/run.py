@@ -42,7 +42,8 @@ class Call:
     seconds: float  # the whole call: building the UP problem, writing PDDL, the planner
     in_planner: float = 0.0  # inside the planner's processes (UP's engine_internal_time)
     planner: str = ""
-    # stage: the stage's own call; unpruned: its retry without the pruning; recheck: stage 2
+    # stage: the stage's own call; goal_subset: a call of the goal-subset search;
+    # unpruned: its retry without the pruning; recheck: stage 2
     # without the full virtual actions; minimise: a plan without one virtual step; confirm:
     # a stage call made for `explain-plan --confirm`; reachability: reach.py (no planner)
     purpose: str = "stage"
@@ -77,6 +78,7 @@ class Run:
     # For each subgoal of the goal list after the first (and the one that closes a ring):
     # the normal step of the plan one level up that needs it, when one does.
     needed_for: tuple[Step | None, ...] = ()
+    goal_subset: Goal | None = None  # the goal atoms that fail together, when searched
 
     @property
     def limited(self) -> bool:

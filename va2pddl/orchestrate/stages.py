@@ -16,10 +16,11 @@ from ..dsl.syntax import Atom, Not, Var, atoms_of
 from ..engines import Outcome, Step
 from ..model import FULL, SEMI
 from ..static_check import check
-from ..virtual import VirtualSet, ground_effect
+from ..virtual import ground_effect
 from .calls import Attempt, Caller
 from .checks import minimise, without_full
 from .run import Goal, Run, Why, show_goal
+from .subset import Subset, goal_subset
 
 #: the goal-list loop stops after this many subgoals without a verdict
 MAX_GOALS = 50
@@ -33,6 +34,8 @@ class Found:
     last: Attempt | None = None  # stage 2's call that proved its goal has no plan
     confirmed: bool = True
     notes: tuple[str, ...] = ()
+    goal: Goal = ()  # the goal the virtual stages explain: G, or the subset that fails
+    subset: Subset | None = None
 
 
 StageFn = Callable[[Caller, Found], "Run | Found"]
@@ -43,24 +46,41 @@ class Stage:
     number: int
     title: str
     run: StageFn
-    skip: Callable[[VirtualSet], bool] = lambda _v: False  # True: the stage cannot differ
+    skip: Callable[[Caller], bool] = lambda _c: False  # True: the stage cannot differ
 
 
 def normal(c: Caller, found: Found) -> Run | Found:
     """Stage 0: one call for the goal G with the normal actions."""
-    goal = _goal(c)
+    goal = _goal(c, found)
     o = c.attempt(0, (), goal, disable_goal=False).outcome
     if o.status == "unsolvable":
-        return replace(found, goal_list=(goal,))
+        return replace(found, goal_list=(goal,), goal=goal)
     if o.status != "solved":
         return _stopped(c, 0, o, found)
     return _decided(c, "solved", 0, o, found)
 
 
+def failing_together(c: Caller, found: Found) -> Found:
+    """Stage 0, continued: the goal atoms that fail together (subset.py), which the virtual
+    stages then explain."""
+    s = goal_subset(c, found.goal)
+    if s.note:
+        said = s.note + "; the whole goal is explained"
+    elif len(s.goal) == 1:
+        said = f"the goal atom {show_goal(s.goal)} alone has no plan"
+    else:
+        said = f"these goal atoms cannot hold together: {', '.join(map(str, s.goal))}"
+        said += "; without any one of them a plan exists" if s.minimal else ""
+        said += "; each goal atom alone can be reached" if s.singles_reached else ""
+    said = said.replace(",", ", ").replace(",  ", ", ")
+    c.progress(f"  {said}")
+    return replace(found, goal=s.goal, goal_list=(s.goal,), subset=s, notes=found.notes + (said,))
+
+
 def full(c: Caller, found: Found) -> Run | Found:
     """Stage 1: one call for G with the full virtual actions added; a plan is a lack of
     action, its virtual steps reduced where the planner does not minimise cost."""
-    goal = _goal(c)
+    goal = _goal(c, found)
     o = c.attempt(1, (FULL,), goal, disable_goal=False).outcome
     if o.status == "unsolvable":
         return found
@@ -72,7 +92,7 @@ def full(c: Caller, found: Found) -> Run | Found:
 
 def goal_list(c: Caller, found: Found) -> Run | Found:
     """Stage 2: the goal-list loop with ring detection (Sec. 5.1, steps 1-7)."""
-    goals: list[Goal] = [_goal(c)]
+    goals: list[Goal] = [_goal(c, found)]
     links: list[Step | None] = []
     confirmed, minimal, notes = found.confirmed, True, list(found.notes)
     while len(goals) <= MAX_GOALS:
@@ -114,7 +134,7 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
 
 def static(c: Caller, found: Found) -> Run:
     """Stage 3: the static preconditions of the last goal's achievers (Table 6)."""
-    goal = found.goal_list[-1] if found.goal_list else _goal(c)
+    goal = found.goal_list[-1] if found.goal_list else _goal(c, found)
     if found.last is not None:
         task, actions = found.last.task, found.last.actions
     else:
@@ -140,13 +160,21 @@ def static(c: Caller, found: Found) -> Run:
         )
     else:
         why, reason = Why.NO_STATIC_CAUSE, "every static precondition can be met"
-    return _unexplained(c, 3, why, reason, found.goal_list, unknown=tuple(result.unknown))
+    return _unexplained(
+        c, 3, why, reason, found.goal_list, unknown=tuple(result.unknown), notes=found.notes
+    )
 
 
 STAGES = (
     Stage(0, "normal actions", normal),
-    Stage(1, "+ full virtual actions", full, lambda v: not v.full),
-    Stage(2, "+ semi virtual actions, goal-list loop", goal_list, lambda v: not v.semi),
+    Stage(
+        0,
+        "goal atoms that fail together",
+        failing_together,
+        lambda c: not c.goal_subset or len(_goal(c, Found())) < 2,
+    ),
+    Stage(1, "+ full virtual actions", full, lambda c: not c.virtual.full),
+    Stage(2, "+ semi virtual actions, goal-list loop", goal_list, lambda c: not c.virtual.semi),
     Stage(3, "static preconditions", static),
 )
 
@@ -155,13 +183,14 @@ def orchestrate(c: Caller) -> Run:
     """Run the stages in order until one gives a verdict."""
     found = Found()
     for stage in STAGES:
-        if stage.skip(c.virtual):
-            c.progress(f"stage {stage.number} ({stage.title}): skipped, it cannot differ")
+        if stage.skip(c):
+            c.progress(f"stage {stage.number} ({stage.title}): skipped")
             continue
         c.progress(f"stage {stage.number} ({stage.title})")
         out = stage.run(c, found)
         if isinstance(out, Run):
-            return replace(out, calls=tuple(c.calls))
+            subset = found.subset.goal if found.subset is not None else None
+            return replace(out, calls=tuple(c.calls), goal_subset=subset)
         found = out
     raise AssertionError("stage 3 always gives a verdict")
 
@@ -169,9 +198,10 @@ def orchestrate(c: Caller) -> Run:
 # -- helpers ---------------------------------------------------------------------------
 
 
-def _goal(c: Caller) -> Goal:
+def _goal(c: Caller, found: Found) -> Goal:
+    """The goal the stages explain: the subset that fails together, once found."""
     assert c.task.problem is not None
-    return c.task.problem.goal
+    return found.goal or c.task.problem.goal
 
 
 def _kind(c: Caller, action: str) -> str | None:
@@ -210,7 +240,7 @@ def _decided(
         stage,
         o.planner,
         plan=o.plan,
-        goal_list=found.goal_list if stage == 2 else (_goal(c),),
+        goal_list=found.goal_list if stage == 2 else (_goal(c, found),),
         confirmed=found.confirmed,
         optimal=o.optimal,
         minimal=minimal,
@@ -226,7 +256,9 @@ def _stopped(c: Caller, stage: int, o: Outcome, found: Found) -> Run:
     """A timeout, an incomplete search or an error: reported as such, never explained."""
     why = _WHY.get(o.status, Why.PLANNER_ERROR)
     reason = f"stage {stage} stopped: {o.status}" + (f" ({o.reason})" if o.reason else "")
-    return _unexplained(c, stage, why, reason, found.goal_list, planner=o.planner)
+    return _unexplained(
+        c, stage, why, reason, found.goal_list, planner=o.planner, notes=found.notes
+    )
 
 
 def _unexplained(

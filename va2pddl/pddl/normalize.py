@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass, field
 
 _NAME_CHARS = re.compile(r"[^A-Za-z0-9_\-?:]")
-_ATOM = re.compile(r";[^\n]*|[()]|[^\s()]+")
+_ATOM = re.compile(r";[^\n]*|[()]|[^\s();]+")
 _KEYWORDS = {
     "and", "or", "not", "imply", "forall", "exists", "when", "increase", "decrease",
     "assign", "scale-up", "scale-down", "either", "-", "=", "<", ">", "<=", ">=", "+", "*", "/",
@@ -116,7 +116,7 @@ def _constants_first(domain: str) -> str:
     consts, preds = sections[heads.index(":constants")], sections[heads.index(":predicates")]
     if consts.start < preds.start:
         return domain
-    piece = domain[consts.start : consts.end]
+    piece = re.sub(r";[^\n]*", "", domain[consts.start : consts.end])  # it joins one line
     return _insert_before(_blank(domain, consts.start, consts.end), preds.start, piece)
 
 
@@ -207,8 +207,10 @@ def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str
     existing = next((s for s in sections if s.head == ":constants"), None)
     preds = next((s for s in sections if s.head == ":predicates"), None)
     if existing is not None:
+        # first in the section, so that no untyped name of it takes their type
+        at = existing.items[0].end
         inside = " " + " ".join(f"{n.text} - {t}" for n, t in move)
-        domain = domain[: existing.end - 1] + inside + domain[existing.end - 1 :]
+        domain = domain[:at] + inside + domain[at:]
     elif preds is not None:
         domain = _insert_before(domain, preds.start, piece)
     else:

@@ -187,9 +187,12 @@ class _Converter:
         self.used_equality = False
         # Rewrite 5: inside an expanded quantifier, a ground static atom is replaced by its
         # truth in the initial state, so that `forall` over many objects stays small.
+        extract = environment().free_vars_extractor
         self.statics = {f.name for f in up.fluents} - {
             e.fluent.fluent().name for a in up.actions for e in getattr(a, "effects", ())
         }
+        # a goal predicate is dynamic (see `task`): never folded to its initial truth
+        self.statics -= {x.fluent().name for g in up.goals for x in extract.get(g)}
         self._expanding = 0
         self.init_facts: set[Atom] = set()
         if psrc is not None:
