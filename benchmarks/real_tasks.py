@@ -2,7 +2,7 @@
 unsolvable, the 2016 unsolvability competition tasks) and check what each report claims.
 
     python3 benchmarks/real_tasks.py [FOLDER] [--timeout S] [--mode fast|naive]
-        [--out benchmarks/real/unsolvable.json]
+        [--goal-subset] [--out benchmarks/real/unsolvable.json] [--table]
 
 Each task is `<domain>/<problem>/{domain.pddl,problem.pddl}`, explained by the CLI in its own
 process (`va2pddl explain ... -f json`). Per task it records the status, the exit code, the
@@ -40,9 +40,9 @@ def words_ok(report: dict) -> dict:
     }
 
 
-def explain(domain: Path, problem: Path, timeout: float, mode: str) -> dict:
+def explain(domain: Path, problem: Path, timeout: float, mode: str, extra=()) -> dict:
     cmd = [sys.executable, "-m", "va2pddl.cli", "explain", str(domain), str(problem)]
-    cmd += ["-f", "json", "--timeout", str(timeout), "--mode", mode]
+    cmd += ["-f", "json", "--timeout", str(timeout), "--mode", mode, *extra]
     start = time.perf_counter()
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout + 60)
@@ -64,6 +64,7 @@ def explain(domain: Path, problem: Path, timeout: float, mode: str) -> dict:
         "optimal": report["optimal"],
         "minimal": report["minimal"],
         "reason": report["reason"],
+        "goal_subset": report["goal_subset"],
         "calls": len(report["calls"]),
         "checks": len(checks),
         "check_seconds": round(sum(c["seconds"] for c in checks), 2),
@@ -105,6 +106,7 @@ def main() -> int:
     ap.add_argument("--mode", default="fast")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks/real/unsolvable.json")
     ap.add_argument("--table", action="store_true", help="print the table of --out and stop")
+    ap.add_argument("--goal-subset", action="store_true", help="pass --goal-subset to explain")
     args = ap.parse_args()
     if args.table:
         print(table(json.loads(args.out.read_text(encoding="utf-8"))))
@@ -112,7 +114,8 @@ def main() -> int:
     rows = {}
     for d in sorted(p for p in args.folder.glob("*/*") if (p / "domain.pddl").exists()):
         name = f"{d.parent.name}/{d.name}"
-        row = explain(d / "domain.pddl", d / "problem.pddl", args.timeout, args.mode)
+        extra = ["--goal-subset"] if args.goal_subset else []
+        row = explain(d / "domain.pddl", d / "problem.pddl", args.timeout, args.mode, extra)
         rows[name] = row
         print(
             name,

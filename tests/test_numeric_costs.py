@@ -78,7 +78,8 @@ def test_a_missing_action_with_function_costs_is_a_lack_of_action(mode):
 
 def test_no_road_to_the_goal_is_an_unmet_static_fact():
     e = api.explain(api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl"))
-    assert e.status == "static_unmet" and "road(?a,market)" in e.static_unmet
+    # only the fact a modeller could add: unload's need of parcel(van1), a type, is dropped
+    assert e.status == "static_unmet" and e.static_unmet == ("road(?a,market)",)
 
 
 @pytest.mark.skipif(not SHARED.is_dir(), reason="needs ../shared/benchmarks")

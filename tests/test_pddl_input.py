@@ -277,3 +277,12 @@ def test_a_goal_predicate_that_no_action_changes_is_a_lack_of_action(tmp_path):
     assert (e.status, e.stage) == ("lack_of_action", 1)
     assert [str(s) for s in e.virtual_steps] == ["full_e_lit(lamp1)"]
     assert "no action makes lit(lamp1) true" in e.text
+
+
+def test_an_achiever_blocked_by_a_type_alone_is_no_cause():
+    """Stage 3 on the logistics city without in-city: unload-truck(truck1, ...) needs
+    package(truck1) and fly(truck1, ...) airplane(truck1), types that never hold of a
+    truck; only the missing fact is reported."""
+    d = TEMPLATES / "pddl/logistics/domain.pddl"
+    e = api.explain(api.load(d, TEMPLATES / "pddl/logistics/problem_no_city.pddl"))
+    assert e.status == "static_unmet" and e.static_unmet == ("in-city(office2,?c)",)

@@ -88,7 +88,7 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
                 first.append(ctx.finding(a, theta, g, None))
         stuck = any(f.needed == _lit(g, {}) for f in first)
         if not any(p[2] == g for p in possible) and stuck and not unknown:
-            return Result(tuple(first))
+            return Result(_without_kinds(first, task))
     # Then the achievers of their dynamic preconditions.
     second: list[Finding] = []
     for a, groundings, _ in possible:
@@ -119,7 +119,16 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
     unique: dict[tuple, Finding] = {}
     for finding in first + second:
         unique.setdefault((finding.unmet, finding.achiever, finding.needed), finding)
-    return Result(tuple(unique.values()), tuple(dict.fromkeys(unknown)))
+    return Result(_without_kinds(list(unique.values()), task), tuple(dict.fromkeys(unknown)))
+
+
+def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:
+    """Drop the achievers blocked by a PDDL type alone (`unload(van1, ...)` needs
+    `parcel(van1)`: it never applies to that kind of object) where another finding names a
+    fact that could be added; a type is no fact a modeller forgets."""
+    types = {p.name for p in task.domain.predicates if p.is_type}
+    facts = [f for f in findings if any(a.pred not in types for a in f.unmet)]
+    return tuple(facts or findings)
 
 
 class _Context:

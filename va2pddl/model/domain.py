@@ -29,6 +29,7 @@ class Predicate:
     # static preconditions of the actions that use it) or "universe" (none found).
     # Empty when R is declared, as in the DSL.
     inferred: tuple[str, ...] = ()
+    is_type: bool = False  # a PDDL type, as a static unary predicate (pddl/read.py)
 
     @property
     def universal(self) -> tuple[str, ...]:

@@ -242,7 +242,7 @@ class _Converter:
                     inferred=inferred,
                 )
             )
-        extra = [Predicate(t, 1, True, ("x",)) for t in self.type_preds.values()]
+        extra = [Predicate(t, 1, True, ("x",), is_type=True) for t in self.type_preds.values()]
         if self.used_equality:
             extra.append(Predicate(EQUAL, 2, True, ("x", "y")))
         domain = Domain(
