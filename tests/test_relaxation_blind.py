@@ -22,7 +22,8 @@ RUNS = [("naive", "fast-downward-opt"), ("naive", "enhsp-opt"), ("fast", "auto")
 
 #: the subgoal that can be had, but not where the plan one level up needs it
 REACHED_ALONE = {
-    "rooms-oneway": {"isHeld(key13,hand1)"},
+    # the fast mode may end on robAt(room1): the robot can be there, but not with the key
+    "rooms-oneway": {"isHeld(key13,hand1)", "robAt(room1)"},
     "rooms-one-hand": {"robAt(room2)", "isHeld(key12,hand1)", "isHeld(key23,hand1)"},
 }
 

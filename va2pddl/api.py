@@ -11,6 +11,7 @@ from .engines import DEFAULT_PLANNER, PLANNERS, Outcome, planner, solve
 from .engines.plan_file import read_plan
 from .errors import Va2pddlError, read_source
 from .explain import Explanation, explanation
+from .ground_kinds import ground_kinds as split_kinds
 from .model import SEMI, Task, build, features
 from .orchestrate import MAX_CHECKS, Caller, Solver, confirm, orchestrate, plan_verdict
 from .pddl import to_up, write_pddl
@@ -178,6 +179,7 @@ def explain(
     max_checks: int = MAX_CHECKS,
     solver: Solver = solve,
     goal_subset: bool = False,
+    ground_kinds: bool | None = None,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -187,7 +189,8 @@ def explain(
     switches off the semi virtual actions of relaxed-reachable atoms for a first try
     (reach.py); None: on in the fast mode only. `goal_subset`: before the virtual stages,
     find the goal atoms that fail together and explain those (orchestrate/subset.py; off
-    by default: README, "Goal atoms that fail together").
+    by default: README, "Goal atoms that fail together"). `ground_kinds`: full or semi
+    decided per ground atom (ground_kinds.py); None: on in the fast mode only.
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -195,6 +198,8 @@ def explain(
         raise Va2pddlError(f"--max-checks must be at least 0, got {max_checks}")
     vset = virtual(task, max_steps, no_virtual)
     first, p = _planners(task, vset, planner_name, mode)
+    if (mode == "fast") if ground_kinds is None else ground_kinds:
+        task, vset = split_kinds(task, vset)
     caller = Caller(
         task,
         vset,

@@ -292,6 +292,16 @@ def explain_cmd(
             "virtual actions).",
         ),
     ] = MAX_CHECKS,
+    ground_kinds: Annotated[
+        bool | None,
+        typer.Option(
+            "--ground-kinds/--schema-kinds",
+            help="Decide full or semi per ground atom (no action adds at(crate1, market), "
+            "though one adds at for vans), or per schema as the paper does; default: per "
+            "ground atom in the fast mode.",
+            show_default=False,
+        ),
+    ] = None,
     goal_subset: Annotated[
         bool,
         typer.Option(
@@ -318,6 +328,7 @@ def explain_cmd(
             prune=prune,
             max_checks=max_checks,
             goal_subset=goal_subset,
+            ground_kinds=ground_kinds,
         )
     except Va2pddlError as exc:
         _fail(exc)

@@ -19,7 +19,9 @@ STEPS_PER_OBJECT = 4
 DISABLED_PREFIX = "va_disabled_"
 #: prefix of the static predicate that lists the only groundings left on (`allow_only`)
 ALLOWED_PREFIX = "va_allowed_"
-RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX)
+#: prefix of the static predicate of the ground atoms no ground action adds (ground_kinds.py)
+UNPRODUCED_PREFIX = "va_unproduced_"
+RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX)
 
 #: a ground virtual action: its name and arguments
 Ground = tuple[str, tuple[str, ...]]
@@ -164,12 +166,14 @@ def disable(
     disabled grounding, and the precondition `not va_disabled_<name>(params)`: only
     negative preconditions, which every planner here supports, and no equality.
     """
-    by_target = {(v.target.predicate, v.target.positive): v for v in virtual if v.target}
+    by_target: dict[tuple[str, bool], list[Action]] = {}
+    for v in virtual:
+        if v.target:  # two schemas share a target where ground_kinds split one
+            by_target.setdefault((v.target.predicate, v.target.positive), []).append(v)
     facts: dict[str, list[Atom]] = {}
     for lit in literals:
-        v = by_target.get(_key(lit))
-        if v is not None:
-            atom = lit.atom if isinstance(lit, Not) else lit
+        atom = lit.atom if isinstance(lit, Not) else lit
+        for v in by_target.get(_key(lit), ()):
             facts.setdefault(v.name, []).append(Atom(DISABLED_PREFIX + v.name, atom.args))
     if not facts:
         return task, virtual

@@ -1,0 +1,60 @@
+"""Full or semi per ground atom (the fast mode's extension of Algorithm 1), against the
+paper's rule per schema (the naive mode, or --schema-kinds), with the real planners."""
+
+from __future__ import annotations
+
+import pytest
+
+from va2pddl import api
+from va2pddl.ground_kinds import ground_kinds
+from va2pddl.virtual import UNPRODUCED_PREFIX
+
+from .conftest import TEMPLATES, load
+
+ROADS = TEMPLATES / "pddl/roads"
+
+
+def test_an_atom_no_ground_action_adds_gets_a_full_twin():
+    """In the rooms world putdown adds handStatus(G, empty) and nothing adds
+    handStatus(G, full); openDoor adds doorStatus(D, opened) and nothing closes a door:
+    those groundings of the semi schemas are full."""
+    task = load("rooms-case2")
+    new, vset = ground_kinds(task, api.virtual(task))
+    twin = vset.by_name["full_e_handStatus"]
+    assert twin.kind == "full" and twin.cost == vset.c * vset.n * vset.n
+    facts = {str(f) for f in new.problem.init if f.pred.startswith(UNPRODUCED_PREFIX)}
+    doors = ("door01", "door12", "door13", "door25", "door34", "door45")
+    assert facts == {
+        f"{UNPRODUCED_PREFIX}semi_e_handStatus(hand1,full)",
+        f"{UNPRODUCED_PREFIX}semi_d_handStatus(hand1,full)",
+        *(f"{UNPRODUCED_PREFIX}semi_e_doorStatus({d},closed)" for d in doors),
+        *(f"{UNPRODUCED_PREFIX}semi_d_doorStatus({d},opened)" for d in doors),
+    }
+    assert "semi_e_handStatus" in vset.by_name and len(vset.semi) == len(api.virtual(task).semi)
+
+
+def test_the_papers_counts_hold_per_schema():
+    vset = api.virtual(load("rooms-case2"))
+    assert (len(vset.semi), len(vset.full)) == (10, 0)
+
+
+@pytest.mark.parametrize(
+    "kw, status",
+    [
+        ({}, "lack_of_action"),
+        ({"ground_kinds": False}, "static_unmet"),
+        ({"mode": "naive"}, "static_unmet"),
+    ],
+    ids=["fast", "schema-kinds", "naive"],
+)
+def test_an_action_missing_for_one_kind_of_object(kw, status):
+    """No action unloads: `at` is still added, by drive, for vans only. Per ground atom, no
+    action makes at(crate1, market) true; per schema, the paper's rule makes at's virtual
+    actions semi and the run ends on a type that crate1 lacks."""
+    e = api.explain(api.load(ROADS / "domain_no_unload.pddl", ROADS / "problem.pddl"), **kw)
+    assert e.status == status
+    if status == "lack_of_action":
+        assert [str(s) for s in e.virtual_steps] == ["full_e_at(crate1, market)"]
+        assert "no action makes at(crate1, market) true" in e.text
+    else:
+        assert e.static_unmet == ("vehicle(crate1)",)

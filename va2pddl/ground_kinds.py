@@ -1,0 +1,117 @@
+"""ground_kinds(task, vset) -> VirtualSet: full or semi decided per ground atom, an
+extension of Algorithm 1 (the fast mode's; the paper decides on the schema).
+
+Algorithm 1 makes `X_e_s` semi when some action has `s` among its add effects. But an
+action may add `at(?v, ?p)` for vans only: then no action makes `at(crate1, market)` true,
+yet the paper's semi `semi_e_at` covers that atom, and a run blames unrelated static
+preconditions. Here a ground atom counts as produced when some action with that effect
+admits its arguments, position by position, by the unary static preconditions that the
+action puts on those variables (its types) or by its constants. That over-approximates the
+ground actions, so an atom reported as unproduced is one that no ground action adds.
+
+Each semi schema with unproduced groundings gets a twin `full_<pol>_<pred>` for exactly
+those (the static `va_unproduced_<name>(params)`, true of them), and the semi schema the
+negation of it; the full twin costs C x N x N like any full virtual action.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from itertools import product
+
+from .dsl.syntax import And, Atom, Const, Not, Var, conjuncts, dnf
+from .model import FULL, SEMI, Action, Predicate, Task
+from .virtual import UNPRODUCED_PREFIX, VirtualSet
+
+#: ground atoms one schema may enumerate at most; past it, the schema stays as it is
+MAX_ATOMS = 200_000
+
+
+def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
+    """The task (with the `va_unproduced_*` facts) and the virtual set with full twins."""
+    assert task.problem is not None
+    facts = _facts(task)
+    preds = list(task.domain.predicates)
+    init = list(task.problem.init)
+    semi, full = [], list(vset.full)
+    for v in vset.semi:
+        assert v.target is not None
+        unproduced = _unproduced(task, facts, v)
+        if not unproduced:
+            semi.append(v)
+            continue
+        name = UNPRODUCED_PREFIX + v.name
+        preds.append(Predicate(name, len(v.params), True, v.params))
+        init += [Atom(name, tuple(Const(a) for a in args)) for args in unproduced]
+        guard = Atom(name, tuple(Var(p) for p in v.params))
+        semi.append(replace(v, precondition=And((v.precondition, Not(guard)))))
+        twin = "full" + v.name[len(SEMI) :]
+        cost = vset.c * vset.n * vset.n
+        full.append(
+            replace(v, name=twin, kind=FULL, cost=cost, precondition=And((v.precondition, guard)))
+        )
+    if len(full) == len(vset.full):
+        return task, vset
+    domain = replace(task.domain, predicates=tuple(preds))
+    new = Task(domain, replace(task.problem, init=tuple(init)))
+    return new, VirtualSet(tuple(full), tuple(semi), vset.c, vset.n)
+
+
+def _facts(task: Task) -> dict[str, set[tuple[str, ...]]]:
+    assert task.problem is not None
+    out: dict[str, set[tuple[str, ...]]] = {}
+    for f in task.problem.init:
+        out.setdefault(f.pred, set()).add(tuple(str(a) for a in f.args))
+    return out
+
+
+def _extent(atom_args, pre, statics, facts, objects) -> list[set[str]]:
+    """For each argument of an effect, the objects the action admits there."""
+    out = []
+    for t in atom_args:
+        if isinstance(t, Const):
+            out.append({t.name})
+            continue
+        admitted = set(objects)
+        for case in [pre]:
+            for c in case:
+                if (
+                    isinstance(c, Atom)
+                    and c.pred in statics
+                    and len(c.args) == 1
+                    and isinstance(c.args[0], Var)
+                    and c.args[0].name == t.name
+                ):
+                    admitted &= {row[0] for row in facts.get(c.pred, ())}
+        out.append(admitted)
+    return out
+
+
+def _unproduced(task: Task, facts, v: Action) -> list[tuple[str, ...]]:
+    """The groundings of v's target that its requirement allows and no action adds."""
+    assert v.target is not None
+    statics = {p.name for p in task.domain.predicates if p.static}
+    objects = task.objects
+    pred, positive = v.target.predicate, v.target.positive
+    # where each producer admits the arguments
+    producers = []
+    for a in task.domain.actions:
+        cases = dnf(a.precondition) or [()]
+        for atom, pos in a.literal_effects():
+            if atom.pred == pred and pos == positive:
+                for case in cases:  # some case of the precondition admits it
+                    producers.append(_extent(atom.args, case, statics, facts, objects))
+    # the atoms the virtual action's requirement allows (its unary statics), as a product
+    required = _extent(
+        tuple(Var(p) for p in v.params), tuple(conjuncts(v.precondition)), statics, facts, objects
+    )
+    size = 1
+    for r in required:
+        size *= len(r)
+    if size > MAX_ATOMS:
+        return []
+    return [
+        args
+        for args in product(*(sorted(r) for r in required))
+        if not any(all(x in e for x, e in zip(args, ext, strict=True)) for ext in producers)
+    ]
