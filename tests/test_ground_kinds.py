@@ -15,22 +15,23 @@ ROADS = TEMPLATES / "pddl/roads"
 
 
 def test_an_atom_no_ground_action_adds_gets_a_full_twin():
-    """In the rooms world putdown adds handStatus(G, empty) and nothing adds
-    handStatus(G, full); openDoor adds doorStatus(D, opened) and nothing closes a door:
-    those groundings of the semi schemas are full."""
-    task = load("rooms-case2")
+    """In the roads world drive adds at(?v, ?b) for vehicles only: the parcels' groundings
+    of semi_e_at are full; the vans' stay semi."""
+    task = api.load(ROADS / "domain_no_unload.pddl", ROADS / "problem.pddl")
     new, vset = ground_kinds(task, api.virtual(task))
-    twin = vset.by_name["full_e_handStatus"]
+    twin = vset.by_name["full_e_at"]
     assert twin.kind == "full" and twin.cost == vset.c * vset.n * vset.n
     facts = {str(f) for f in new.problem.init if f.pred.startswith(UNPRODUCED_PREFIX)}
-    doors = ("door01", "door12", "door13", "door25", "door34", "door45")
-    assert facts == {
-        f"{UNPRODUCED_PREFIX}semi_e_handStatus(hand1,full)",
-        f"{UNPRODUCED_PREFIX}semi_d_handStatus(hand1,full)",
-        *(f"{UNPRODUCED_PREFIX}semi_e_doorStatus({d},closed)" for d in doors),
-        *(f"{UNPRODUCED_PREFIX}semi_d_doorStatus({d},opened)" for d in doors),
-    }
-    assert "semi_e_handStatus" in vset.by_name and len(vset.semi) == len(api.virtual(task).semi)
+    places = ("depot", "farm", "market")
+    assert facts == {f"{UNPRODUCED_PREFIX}semi_e_at(crate1,{p})" for p in places}
+
+
+def test_value_constants_do_not_split_a_schema():
+    """putdown adds handStatus(G, empty), openDoor doorStatus(D, opened): constants are
+    values, not kinds, so the rooms world keeps the paper's classification unchanged."""
+    task = load("rooms-case2")
+    vset = api.virtual(task)
+    assert ground_kinds(task, vset) == (task, vset)
 
 
 def test_the_papers_counts_hold_per_schema():

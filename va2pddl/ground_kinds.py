@@ -6,8 +6,9 @@ action may add `at(?v, ?p)` for vans only: then no action makes `at(crate1, mark
 yet the paper's semi `semi_e_at` covers that atom, and a run blames unrelated static
 preconditions. Here a ground atom counts as produced when some action with that effect
 admits its arguments, position by position, by the unary static preconditions that the
-action puts on those variables (its types) or by its constants. That over-approximates the
-ground actions, so an atom reported as unproduced is one that no ground action adds.
+action puts on those variables (its types); a constant there admits every object (it is a
+value such as `opened`, not a kind). That over-approximates the ground actions, so an atom
+reported as unproduced is one that no ground action adds.
 
 Each semi schema with unproduced groundings gets a twin `full_<pol>_<pred>` for exactly
 those (the static `va_unproduced_<name>(params)`, true of them), and the semi schema the
@@ -66,11 +67,16 @@ def _facts(task: Task) -> dict[str, set[tuple[str, ...]]]:
 
 
 def _extent(atom_args, pre, statics, facts, objects) -> list[set[str]]:
-    """For each argument of an effect, the objects the action admits there."""
+    """For each argument of an effect, the objects the action admits there by their kind.
+
+    A constant admits every object: constants in effects are values (`opened`, `empty`),
+    and the question is which *kinds* of object an action serves; so the rooms world keeps
+    the paper's classification (and its speed), while a drive for vans only is found.
+    """
     out = []
     for t in atom_args:
         if isinstance(t, Const):
-            out.append({t.name})
+            out.append(set(objects))
             continue
         admitted = set(objects)
         for case in [pre]:
