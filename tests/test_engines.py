@@ -131,3 +131,21 @@ def test_validation_on_the_plans_part_of_the_problem_still_rejects_a_bad_plan():
     assert len(part.explicit_initial_values) <= len(problem.explicit_initial_values)
     assert not _valid(problem, SequentialPlan(plan.actions[1:]))  # first step gone
     assert not _valid(problem, SequentialPlan(plan.actions[:-1]))  # goal not reached
+
+
+def test_the_translator_options_of_the_registry_reach_fast_downward():
+    """fd-greedy, fd-hmax and lama-first skip the variable reordering, which none of their
+    heuristics reads; the option is on the driver's command line."""
+    from va2pddl.engines import PLANNERS
+    from va2pddl.engines.registry import SKIP_REORDERING
+    from va2pddl.pddl import environment
+
+    for name in ("fd-greedy", "fd-hmax", "fast-downward"):
+        p = PLANNERS[name]
+        assert p.translate_options == (SKIP_REORDERING,)
+        params = dict(p.params) | {"fast_downward_translate_options": list(p.translate_options)}
+        with environment().factory.OneshotPlanner(name=p.engine, params=params) as engine:
+            cmd = [str(w) for w in engine._get_cmd("d.pddl", "p.pddl", "plan")]
+        at = cmd.index("--translate-options")
+        assert cmd[at + 1] == SKIP_REORDERING
+    assert PLANNERS["fast-downward-opt"].translate_options == ()  # its UP engine takes none

@@ -437,7 +437,9 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
         table.add_row(*row)
     out.print(table)
     for p in entries:
-        out.print(f"  {p.name}: {p.note}" + ("" if p.verified else " (unverified)"))
+        translate = f" [translator: {' '.join(p.translate_options)}]" if p.translate_options else ""
+        line = f"  {p.name}: {p.note}{translate}" + ("" if p.verified else " (unverified)")
+        out.print(escape(line))
     out.print(
         f"  auto (the default): for `plan` and `explain --mode naive`, the first of "
         f"{', '.join(AUTO_ORDER)} that fits the task, at every stage; for `explain` "

@@ -21,6 +21,9 @@ FEATURES = (
 
 _ALL = frozenset(FEATURES)
 
+#: Fast Downward's translator option that skips "Reordering and filtering variables"
+SKIP_REORDERING = "--skip-variable-reordering"
+
 
 @dataclass(frozen=True)
 class Planner:
@@ -37,6 +40,12 @@ class Planner:
     # heuristic overflows on long plans (seen on a 100-room corridor) and it then prints
     # "unsolvable".
     confirm_with: str | None = None
+    # Options for Fast Downward's translator (UP's `fast-downward` engine takes them;
+    # `fast-downward-opt` does not). Skipping the variable reordering is safe for every
+    # heuristic that does not read the causal-graph order (h^FF, h^max, landmarks, LM-cut,
+    # blind; Fast Downward warns only about the causal-graph heuristic), and the
+    # reordering was three quarters of the translator's time on a 256-room corridor.
+    translate_options: tuple[str, ...] = ()
 
     @property
     def uses_costs(self) -> bool:
@@ -65,6 +74,7 @@ PLANNERS: dict[str, Planner] = {
             "fast-downward",
             (("fast_downward_search_config", "astar(hmax())"),),
             optimal=True,
+            translate_options=(SKIP_REORDERING,),
             note="Fast Downward A* with h^max: optimal, and plans conditional effects",
         ),
         Planner(
@@ -85,12 +95,14 @@ PLANNERS: dict[str, Planner] = {
             ),
             note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
             "but it steers clear of costly (virtual) actions",
+            translate_options=(SKIP_REORDERING,),
         ),
         Planner(
             "fast-downward",
             "fast-downward",
             supports=_ALL - {"action_costs"},
             note="lama-first; satisficing, ignores action costs",
+            translate_options=(SKIP_REORDERING,),
         ),
         Planner(
             "enhsp",

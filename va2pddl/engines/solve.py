@@ -121,7 +121,10 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
 def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
     env = environment()
     start = time.perf_counter()
-    with env.factory.OneshotPlanner(name=p.engine, params=dict(p.params)) as engine:
+    params: dict[str, object] = dict(p.params)
+    if p.translate_options:
+        params["fast_downward_translate_options"] = list(p.translate_options)
+    with env.factory.OneshotPlanner(name=p.engine, params=params) as engine:
         engine.skip_checks = True  # our registry, not the engine's claim, decides support
         up_inside.private_sas_file(engine)
         try:
