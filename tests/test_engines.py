@@ -134,13 +134,14 @@ def test_validation_on_the_plans_part_of_the_problem_still_rejects_a_bad_plan():
 
 
 def test_the_translator_options_of_the_registry_reach_fast_downward():
-    """fd-greedy, fd-hmax and lama-first skip the variable reordering, which none of their
-    heuristics reads; the option is on the driver's command line."""
+    """lama-first (stage 0) skips the variable reordering; the option is on the driver's
+    command line. The planners of the virtual stages keep it, since the order steers
+    their ties and so their explanations."""
     from va2pddl.engines import PLANNERS
     from va2pddl.engines.registry import SKIP_REORDERING
     from va2pddl.pddl import environment
 
-    for name in ("fd-greedy", "fd-hmax", "fast-downward"):
+    for name in ("fast-downward",):
         p = PLANNERS[name]
         assert p.translate_options == (SKIP_REORDERING,)
         params = dict(p.params) | {"fast_downward_translate_options": list(p.translate_options)}
@@ -149,3 +150,4 @@ def test_the_translator_options_of_the_registry_reach_fast_downward():
         at = cmd.index("--translate-options")
         assert cmd[at + 1] == SKIP_REORDERING
     assert PLANNERS["fast-downward-opt"].translate_options == ()  # its UP engine takes none
+    assert PLANNERS["fd-greedy"].translate_options == PLANNERS["fd-hmax"].translate_options == ()

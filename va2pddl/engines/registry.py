@@ -41,10 +41,11 @@ class Planner:
     # "unsolvable".
     confirm_with: str | None = None
     # Options for Fast Downward's translator (UP's `fast-downward` engine takes them;
-    # `fast-downward-opt` does not). Skipping the variable reordering is safe for every
-    # heuristic that does not read the causal-graph order (h^FF, h^max, landmarks, LM-cut,
-    # blind; Fast Downward warns only about the causal-graph heuristic), and the
-    # reordering was three quarters of the translator's time on a 256-room corridor.
+    # `fast-downward-opt` does not). Skipping the variable reordering is sound for every
+    # heuristic that does not read the causal-graph order (Fast Downward warns only about
+    # the causal-graph heuristic), but the order steers a greedy search's ties: with it
+    # skipped, fd-greedy's explanations changed on three tasks of tests/ (one in kind), so
+    # only lama-first, whose stage-0 answer is a plan or a proof, takes it (README).
     translate_options: tuple[str, ...] = ()
 
     @property
@@ -74,7 +75,6 @@ PLANNERS: dict[str, Planner] = {
             "fast-downward",
             (("fast_downward_search_config", "astar(hmax())"),),
             optimal=True,
-            translate_options=(SKIP_REORDERING,),
             note="Fast Downward A* with h^max: optimal, and plans conditional effects",
         ),
         Planner(
@@ -95,7 +95,6 @@ PLANNERS: dict[str, Planner] = {
             ),
             note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
             "but it steers clear of costly (virtual) actions",
-            translate_options=(SKIP_REORDERING,),
         ),
         Planner(
             "fast-downward",
