@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 from .dsl.syntax import Atom, Not
 from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
-from .orchestrate import Call, Goal, Run, Why, show_goal
+from .orchestrate import LIMITS, Call, Goal, Run, Why, show_goal
 from .static_check import show
 from .virtual import VirtualSet, ground_effect
 
@@ -57,7 +57,7 @@ class Explanation:
     @property
     def limited(self) -> bool:
         """Unexplained because of a time limit or an incomplete search."""
-        return self.why in (Why.TIMEOUT, Why.INCOMPLETE)
+        return self.why in LIMITS
 
     @property
     def failed(self) -> bool:

@@ -21,7 +21,7 @@ from dataclasses import replace
 from itertools import product
 
 from .dsl.syntax import And, Atom, Const, Not, Var, conjuncts, dnf
-from .model import FULL, SEMI, Action, Predicate, Task
+from .model import FULL, SEMI, Action, Predicate, Task, facts_by_predicate
 from .virtual import UNPRODUCED_PREFIX, VirtualSet
 
 #: ground atoms one schema may enumerate at most; past it, the schema stays as it is
@@ -31,7 +31,7 @@ MAX_ATOMS = 200_000
 def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
     """The task (with the `va_unproduced_*` facts) and the virtual set with full twins."""
     assert task.problem is not None
-    facts = _facts(task)
+    facts = facts_by_predicate(task.problem)
     preds = list(task.domain.predicates)
     init = list(task.problem.init)
     semi, full = [], list(vset.full)
@@ -58,14 +58,6 @@ def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
     return new, VirtualSet(tuple(full), tuple(semi), vset.c, vset.n)
 
 
-def _facts(task: Task) -> dict[str, set[tuple[str, ...]]]:
-    assert task.problem is not None
-    out: dict[str, set[tuple[str, ...]]] = {}
-    for f in task.problem.init:
-        out.setdefault(f.pred, set()).add(tuple(str(a) for a in f.args))
-    return out
-
-
 def _extent(atom_args, pre, statics, facts, objects) -> list[set[str]]:
     """For each argument of an effect, the objects the action admits there by their kind.
 
@@ -79,16 +71,9 @@ def _extent(atom_args, pre, statics, facts, objects) -> list[set[str]]:
             out.append(set(objects))
             continue
         admitted = set(objects)
-        for case in [pre]:
-            for c in case:
-                if (
-                    isinstance(c, Atom)
-                    and c.pred in statics
-                    and len(c.args) == 1
-                    and isinstance(c.args[0], Var)
-                    and c.args[0].name == t.name
-                ):
-                    admitted &= {row[0] for row in facts.get(c.pred, ())}
+        for c in pre:
+            if isinstance(c, Atom) and c.pred in statics and c.args == (t,):
+                admitted &= {row[0] for row in facts.get(c.pred, ())}
         out.append(admitted)
     return out
 

@@ -8,12 +8,11 @@ paper says). Pure model logic: no planner is called.
 
 from __future__ import annotations
 
-from collections import defaultdict
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
 
 from .dsl.syntax import And, Atom, Const, Not, Var, When, conjuncts, dnf
-from .model import NORMAL, Action, Task
+from .model import NORMAL, Action, Task, facts_by_predicate
 from .virtual import DISABLED_PREFIX
 
 Binding = dict[str, str]
@@ -58,9 +57,7 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
     """The static preconditions that block every way to `goal` (no findings: none found)."""
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static}
-    facts: dict[str, set[tuple[str, ...]]] = defaultdict(set)
-    for f in task.problem.init:
-        facts[f.pred].add(tuple(str(a) for a in f.args))
+    facts = facts_by_predicate(task.problem)
     ctx = _Context(
         statics,
         facts,

@@ -14,6 +14,7 @@ from .domain import (
     Problem,
     Target,
     Task,
+    facts_by_predicate,
     features,
 )
 
@@ -26,6 +27,7 @@ __all__ = [
     "Task",
     "Target",
     "features",
+    "facts_by_predicate",
     "NORMAL",
     "SEMI",
     "FULL",

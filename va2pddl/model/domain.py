@@ -105,6 +105,14 @@ class Problem:
     values: tuple[tuple[Atom, int], ...] = ()
 
 
+def facts_by_predicate(problem: Problem) -> dict[str, set[tuple[str, ...]]]:
+    """The initial facts as rows of object names, by predicate."""
+    out: dict[str, set[tuple[str, ...]]] = {}
+    for f in problem.init:
+        out.setdefault(f.pred, set()).add(tuple(str(a) for a in f.args))
+    return out
+
+
 @dataclass(frozen=True)
 class Task:
     domain: Domain

@@ -4,10 +4,11 @@ what one plan alone shows (one_plan.py)."""
 
 from .calls import MAX_CHECKS, REACHABILITY, Attempt, Caller, Solver, cost_aware
 from .one_plan import confirm, plan_verdict
-from .run import Call, Goal, Run, Why, show_goal
+from .run import LIMITS, Call, Goal, Run, Why, show_goal
 from .stages import MAX_GOALS, STAGES, Found, Stage, orchestrate
 
 __all__ = [
+    "LIMITS",
     "MAX_CHECKS",
     "MAX_GOALS",
     "REACHABILITY",

@@ -11,9 +11,8 @@ calls (two a goal atom); past either, the search stops and the whole goal is exp
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from ..model import Action, Task
 from .calls import Caller
 from .run import Goal
 
@@ -43,7 +42,7 @@ def goal_subset(c: Caller, goal: Goal) -> Subset:
     for g in goal:
         if spent():
             return Subset(goal, False, False, "the goal-subset search ran out of its time")
-        o = c.call(0, (g,), *_task(c, (g,)), purpose="goal_subset")
+        o = c.attempt(0, (), (g,), disable_goal=False, purpose="goal_subset").outcome
         if o.status == "unsolvable":
             return Subset((g,), True, False)
         singles = singles and o.status == "solved"
@@ -55,15 +54,9 @@ def goal_subset(c: Caller, goal: Goal) -> Subset:
         rest = tuple(x for x in kept if x != g)
         if spent():
             return Subset(goal, False, singles, "the goal-subset search ran out of its time")
-        o = c.call(0, rest, *_task(c, rest), purpose="goal_subset")
+        o = c.attempt(0, (), rest, disable_goal=False, purpose="goal_subset").outcome
         if o.status == "unsolvable":
             kept = list(rest)
         elif o.status != "solved":
             minimal = False  # no proof either way: g stays
     return Subset(tuple(kept), minimal, singles)
-
-
-def _task(c: Caller, goal: Goal) -> tuple[Task, tuple[Action, ...]]:
-    assert c.task.problem is not None
-    task = replace(c.task, problem=replace(c.task.problem, goal=goal))
-    return task, c.task.domain.actions
