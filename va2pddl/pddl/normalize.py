@@ -20,10 +20,10 @@ file's (a column can move on a line that a rewrite touched):
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+
+from .sexp import ATOM, Node, define_items, parse
 
 _NAME_CHARS = re.compile(r"[^A-Za-z0-9_\-?:]")
-_ATOM = re.compile(r";[^\n]*|[()]|[^\s();]+")
 _KEYWORDS = {
     "and", "or", "not", "imply", "forall", "exists", "when", "increase", "decrease",
     "assign", "scale-up", "scale-down", "either", "-", "=", "<", ">", "<=", ">=", "+", "*", "/",
@@ -33,57 +33,6 @@ _KEYWORDS = {
 def up_name(token: str) -> str:
     """The name UP's reader gets for a name of the file."""
     return _NAME_CHARS.sub("_", token)
-
-
-@dataclass
-class _Node:
-    """A parenthesised list, or a name, with its offsets in the text."""
-
-    start: int
-    end: int  # one past the last character
-    text: str = ""  # a name's text
-    items: list[_Node] = field(default_factory=list)
-
-    @property
-    def head(self) -> str:
-        return self.items[0].text.lower() if self.items and not self.items[0].items else ""
-
-
-class Unbalanced(Exception):
-    """A parenthesis without its partner, at `offset` of the domain's or problem's text."""
-
-    def __init__(self, which: str, offset: int, what: str):
-        super().__init__(what)
-        self.which, self.offset = which, offset
-
-
-def _parse(text: str, which: str = "domain") -> list[_Node]:
-    stack: list[_Node] = [_Node(0, len(text))]
-    for m in _ATOM.finditer(text):
-        tok = m.group()
-        if tok.startswith(";"):
-            continue
-        if tok == "(":
-            stack.append(_Node(m.start(), -1))
-        elif tok == ")":
-            if len(stack) == 1:
-                raise Unbalanced(which, m.start(), "this `)` closes nothing")
-            node = stack.pop()
-            node.end = m.end()
-            stack[-1].items.append(node)
-        else:
-            stack[-1].items.append(_Node(m.start(), m.end(), tok))
-    if len(stack) > 1:
-        opened = text.count("\n", 0, stack[-1].start) + 1
-        end = len(text.rstrip())
-        raise Unbalanced(which, end, f"expected `)`: the `(` of line {opened} is never closed")
-    return stack[0].items
-
-
-def _sections(text: str, which: str = "domain") -> list[_Node]:
-    top = _parse(text, which)
-    define = next((n for n in top if n.head == "define"), None)
-    return [] if define is None else define.items[1:]
 
 
 def _blank(text: str, start: int, end: int) -> str:
@@ -104,12 +53,12 @@ def _names(text: str) -> str:
         name = tok.lstrip("?:")
         return up_name(tok) if name[:1].isalpha() else tok  # not numbers, `<=`, comments
 
-    return _ATOM.sub(one, text)
+    return ATOM.sub(one, text)
 
 
 def _constants_first(domain: str) -> str:
     """Rewrite 2."""
-    sections = _sections(domain)
+    sections = define_items(domain)
     heads = [s.head for s in sections]
     if ":constants" not in heads or ":predicates" not in heads:
         return domain
@@ -122,7 +71,7 @@ def _constants_first(domain: str) -> str:
 
 def _no_either_in_predicates(domain: str) -> str:
     """Rewrite 3, from the end of the text so that earlier offsets stay true."""
-    sections = _sections(domain)
+    sections = define_items(domain)
     preds = next((s for s in sections if s.head == ":predicates"), None)
     if preds is None:
         return domain
@@ -132,7 +81,7 @@ def _no_either_in_predicates(domain: str) -> str:
     return domain
 
 
-def _typed(items: list[_Node]) -> list[tuple[_Node, str]]:
+def _typed(items: list[Node]) -> list[tuple[Node, str]]:
     """A typed list `a b - t c` as (name node, type); `object` where none is given."""
     out = []
     for names, end in _groups(items):
@@ -142,7 +91,7 @@ def _typed(items: list[_Node]) -> list[tuple[_Node, str]]:
     return out
 
 
-def _blank_names(text: str, items: list[_Node], drop: set[int]) -> str:
+def _blank_names(text: str, items: list[Node], drop: set[int]) -> str:
     """Blank the names of a typed list whose ids are in `drop`, and a group's type where
     all of its names go (from the end, so that earlier offsets stay true)."""
     for names, end in reversed(_groups(items)):
@@ -158,11 +107,11 @@ def _blank_names(text: str, items: list[_Node], drop: set[int]) -> str:
 def _one_declaration_a_type(domain: str) -> str:
     """Rewrite 5: a type declared twice (storage: `area - object` and `area - surface`)
     keeps the declaration under a type other than `object`, the narrower one."""
-    types = next((s for s in _sections(domain) if s.head == ":types"), None)
+    types = next((s for s in define_items(domain) if s.head == ":types"), None)
     if types is None:
         return domain
     typed = _typed(types.items[1:])
-    parents: dict[str, list[tuple[_Node, str]]] = {}
+    parents: dict[str, list[tuple[Node, str]]] = {}
     for n, t in typed:
         parents.setdefault(n.text.lower(), []).append((n, t))
     drop = set()
@@ -175,8 +124,8 @@ def _one_declaration_a_type(domain: str) -> str:
 
 def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str]:
     """Rewrite 4."""
-    sections = _sections(domain)
-    psections = _sections(problem, "problem")
+    sections = define_items(domain)
+    psections = define_items(problem, "problem")
     objects = next((s for s in psections if s.head == ":objects"), None)
     if objects is None:
         return domain, problem
@@ -190,7 +139,7 @@ def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str
     }
     used: set[str] = set()
 
-    def walk(n: _Node) -> None:
+    def walk(n: Node) -> None:
         if n.items and n.head in heads:
             used.update(a.text.lower() for a in n.items[1:] if a.text and a.text[0] != "?")
         for child in n.items:
@@ -219,10 +168,10 @@ def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str
     return domain, _blank_names(problem, objects.items[1:], {id(n) for n, _ in move})
 
 
-def _groups(items: list[_Node]) -> list[tuple[list[_Node], int]]:
+def _groups(items: list[Node]) -> list[tuple[list[Node], int]]:
     """A typed list as its groups: the names of one type, and where the group ends."""
-    out: list[tuple[list[_Node], int]] = []
-    names: list[_Node] = []
+    out: list[tuple[list[Node], int]] = []
+    names: list[Node] = []
     i = 0
     while i < len(items):
         if items[i].text == "-" and i + 1 < len(items):
@@ -238,9 +187,9 @@ def _groups(items: list[_Node]) -> list[tuple[list[_Node], int]]:
 
 def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
     """The domain and problem texts with rewrites 1 to 5 applied. Raises Unbalanced."""
-    _parse(domain, "domain")
+    parse(domain, "domain")
     if problem is not None:
-        _parse(problem, "problem")
+        parse(problem, "problem")
     domain = _one_declaration_a_type(_no_either_in_predicates(_constants_first(_names(domain))))
     if problem is None:
         return domain, None

@@ -51,7 +51,8 @@ from ..errors import Source, Span, Va2pddlError, read_source
 from ..model import Action, Domain, Predicate, Problem, Task
 from .build import environment
 from .infer import requirement
-from .normalize import Unbalanced, normalize, up_name
+from .normalize import normalize, up_name
+from .sexp import Unbalanced
 
 #: the numeric fluent of PDDL's action costs, the one number va2pddl reads
 TOTAL_COST = "total-cost"
