@@ -17,7 +17,6 @@ from rich.table import Table
 from rich.text import Text
 
 from . import api, report
-from .bench.configs import CONFIGS as BENCH_CONFIGS
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
 from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
@@ -454,80 +453,6 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
         out.print(f"the task needs: {shown}")
 
 
-@app.command("bench")
-def bench_cmd(
-    suites: Annotated[
-        list[str] | None,
-        typer.Argument(help="Suites: cases, corridor, corridor-solvable, grid (default: cases)."),
-    ] = None,
-    planners: Annotated[
-        str,
-        typer.Option(
-            "--planners",
-            help=f"Comma-separated configurations ({', '.join(BENCH_CONFIGS)}) "
-            "or planner names of `va2pddl engines` (run in the naive mode).",
-        ),
-    ] = "default,naive",
-    timeout: Annotated[float, typer.Option("--timeout", "-t", min=1, help="Seconds a run.")] = 300,
-    jobs: Annotated[int, typer.Option("--jobs", "-j", min=1, help="Runs at a time.")] = 1,
-    out_dir: Annotated[Path, typer.Option("--out", "-o", help="Directory for the results.")] = Path(
-        "bench-out"
-    ),
-    max_size: Annotated[
-        int | None, typer.Option("--max-size", help="Leave out larger tasks (rooms).")
-    ] = None,
-    task: Annotated[
-        list[str] | None, typer.Option("--task", help="Only this task (repeatable).")
-    ] = None,
-    export_lab: Annotated[
-        Path | None,
-        typer.Option("--export-lab", help="Write a Downward Lab experiment here instead."),
-    ] = None,
-) -> None:
-    """Run every configuration on every task of the suites; write results and plots."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-    from .bench import configs as bench_configs
-    from .bench import lab_export, plots, run, suite
-
-    try:
-        chosen = bench_configs.resolve([c.strip() for c in planners.split(",") if c.strip()])
-        folder = export_lab if export_lab is not None else out_dir
-        tasks = suite.write_suite(list(suites or ["cases"]), folder, max_size, list(task or []))
-    except Va2pddlError as e:
-        _fail(e)
-    if export_lab is not None:
-        script = lab_export.export_lab(export_lab, tasks, chosen, timeout, jobs)
-        out.print(f"{script}: {len(tasks)} tasks x {len(chosen)} configurations")
-        return
-    total = len(tasks) * len(chosen)
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=err,
-    ) as bar:
-        job = bar.add_task("bench", total=total)
-
-        def done(row: run.Row) -> None:
-            mark = "ok" if row.correct else f"WRONG ({row.status})"
-            bar.console.print(escape(f"{row.task} {row.config}: {mark} in {row.wall:.1f} s"))
-            bar.advance(job)
-
-        rows = run.run_matrix(folder, tasks, chosen, timeout, jobs, done)
-    written = run.write_results(rows, folder) + plots.plot(rows, folder, timeout)
-    table = Table(title=f"{len(tasks)} tasks, timeout {timeout:g} s")
-    lines = run.summary(rows, timeout)
-    for col in lines[0]:
-        table.add_column(col)
-    for line in lines:
-        table.add_row(*(str(v) for v in line.values()))
-    out.print(table)
-    for path in written:
-        out.print(str(path))
-
-
 def _interrupt(signum, _frame):
     raise KeyboardInterrupt(f"signal {signum}")
 
@@ -538,6 +463,9 @@ def main() -> None:
     signal.signal(signal.SIGTERM, _interrupt)
     app()
 
+
+# the benchmark commands, on the same app (they import it from here)
+from . import cli_bench  # noqa: E402, F401
 
 if __name__ == "__main__":
     main()

@@ -32,6 +32,8 @@ class PlanStep(Step):
     """A plan step marked with the kind of its action: normal, semi or full."""
 
     kind: str = NORMAL
+    atom: str | None = None  # a virtual step's effect: the atom, and whether made true
+    positive: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,10 @@ class Explanation:
         def steps(ss):
             return [{"action": s.action, "args": list(s.args), "kind": s.kind} for s in ss]
 
+        def virtual(ss):
+            pairs = zip(steps(ss), ss, strict=True)
+            return [{**d, "atom": s.atom, "positive": s.positive} for d, s in pairs]
+
         return {
             "status": self.status,
             "stage": self.stage,
@@ -82,7 +88,7 @@ class Explanation:
             "optimal": self.optimal,
             "minimal": self.minimal,
             "plan": None if self.plan is None else steps(self.plan),
-            "virtual_steps": steps(self.virtual_steps),
+            "virtual_steps": virtual(self.virtual_steps),
             "goal_list": list(self.goal_list),
             "ring": None if self.ring is None else list(self.ring),
             "needed_for": list(self.needed_for),
@@ -98,13 +104,9 @@ class Explanation:
 
 def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
     """Map a Run to the report, with a short text for a person."""
-    virtual = vset.by_name
     plan = None
     if run.plan is not None:
-        plan = tuple(
-            PlanStep(s.action, s.args, virtual[s.action].kind if s.action in virtual else NORMAL)
-            for s in run.plan
-        )
+        plan = tuple(_marked(s, vset) for s in run.plan)
     unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
     lines = _text(run, plan or (), vset, task)
     lines.append(trust(run))
@@ -127,6 +129,16 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         tuple(None if s is None else str(s) for s in run.needed_for),
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
     )
+
+
+def _marked(step: Step, vset: VirtualSet) -> PlanStep:
+    """A plan step with its kind, and a virtual step with the literal it makes true."""
+    action = vset.by_name.get(step.action)
+    if action is None:
+        return PlanStep(step.action, step.args)
+    lit = ground_effect(action, step.args)
+    atom = lit.atom if isinstance(lit, Not) else lit
+    return PlanStep(step.action, step.args, action.kind, str(atom), not isinstance(lit, Not))
 
 
 def spaced(lit: Atom | Not | str) -> str:

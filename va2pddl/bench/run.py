@@ -18,6 +18,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from .score import names_flaw
 from .suite import BenchTask
 
 #: seconds a worker gets beyond its own time limit (start-up, the last report) before it
@@ -46,11 +47,35 @@ class Row:
     check_seconds: float = 0.0
     confirmed: bool | None = None
     minimal: bool | None = None
+    flaw: str = ""  # the flaw type of a task of `va2pddl flaws`
+    names_flaw: str = ""  # exact, predicate or no (bench.score)
+
+
+#: statuses that are an answer, and those of them that explain a failure
+ANSWERS = ("solved", "lack_of_action", "layout", "lack_of_action_and_layout", "static_unmet")
+EXPLAINED = ANSWERS[1:]
+
+
+def flaw_score(task: BenchTask, result: dict) -> str:
+    """For a task of `va2pddl flaws`: exact, predicate or no (bench.score); else ''."""
+    flaw = (task.truth or {}).get("flaw")
+    if not isinstance(flaw, dict):
+        return ""
+    return names_flaw(flaw, [tuple(c) for c in result.get("causes", ())])
 
 
 def correct(task: BenchTask, result: dict) -> bool:
-    """The status is the expected one, and the explanation names the objects it must."""
-    if result.get("status") != task.status:
+    """The status is the expected one, and the explanation names the objects it must; a
+    flawed task's explanation names its flaw (bench.score). A folder task without truth
+    expects `any` answer, a task that truth.json calls unsolvable one that `explained`."""
+    status = result.get("status")
+    if flaw_score(task, result):
+        return flaw_score(task, result) != "no"
+    if task.status == "any":
+        return status in ANSWERS
+    if task.status == "explained":
+        return status in EXPLAINED
+    if status != task.status:
         return False
     mentions = set(result.get("mentions", ()))
     return all(name in mentions for name in task.names)
@@ -100,6 +125,8 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         round(result.get("check_seconds", 0.0), 3),
         result.get("confirmed"),
         result.get("minimal"),
+        str(((task.truth or {}).get("flaw") or {}).get("type", "")),
+        flaw_score(task, result),
     )
 
 
@@ -184,4 +211,30 @@ def summary(rows: list[Row], timeout: float) -> list[dict]:
                 ),
             }
         )
+    return out
+
+
+def flaw_summary(rows: list[Row]) -> list[dict]:
+    """Per configuration and flaw type: how often the explanation names the flaw, on its
+    predicate and (a removed fact) its very atom, and the median wall time."""
+    import statistics
+
+    from .score import ATOM_FLAWS
+
+    out = []
+    for config in dict.fromkeys(r.config for r in rows):
+        for flaw in dict.fromkeys(r.flaw for r in rows if r.flaw):
+            mine = [r for r in rows if r.config == config and r.flaw == flaw]
+            named = sum(r.names_flaw in ("exact", "predicate") for r in mine)
+            exact = sum(r.names_flaw == "exact" for r in mine)
+            out.append(
+                {
+                    "config": config,
+                    "flaw": flaw,
+                    "tasks": len(mine),
+                    "names_predicate": named,
+                    "names_atom": exact if flaw in ATOM_FLAWS else "-",
+                    "median_wall": round(statistics.median(r.wall for r in mine), 2),
+                }
+            )
     return out

@@ -32,6 +32,7 @@ class BenchTask:
     problem: str
     status: str  # the expected explanation status
     names: tuple[str, ...]  # objects the explanation must name
+    truth: dict | None = None  # a folder task's truth.json (bench.folders)
 
 
 Entry = tuple[str, int, World]  # name, size, world
@@ -79,14 +80,27 @@ def write_suite(
     names: list[str], out: Path, max_size: int | None = None, only: list[str] | None = None
 ) -> list[BenchTask]:
     """Write the tasks of the named suites under out/tasks and out/domains, and the
-    manifest out/suite.json. `max_size` drops larger tasks; `only` keeps the named ones."""
-    unknown = [n for n in names if n not in SUITES]
+    manifest out/suite.json. A name that is a folder gives the PDDL tasks in it, read where
+    they are (bench.folders). `max_size` drops larger tasks; `only` keeps the named ones."""
+    from .folders import discover
+
+    folders = [Path(n) for n in names if n not in SUITES and Path(n).is_dir()]
+    unknown = [n for n in names if n not in SUITES and not Path(n).is_dir()]
     if unknown:
-        raise Va2pddlError(f"unknown suite {unknown[0]!r}; expected one of: {', '.join(SUITES)}")
+        raise Va2pddlError(
+            f"unknown suite {unknown[0]!r}; expected a folder of PDDL tasks or one of: "
+            f"{', '.join(SUITES)}"
+        )
     if not (TEMPLATES / "rooms").is_dir():
         raise Va2pddlError(f"{TEMPLATES}: the templates folder is missing; run from a checkout")
     tasks: list[BenchTask] = []
-    for suite in names:
+    for folder in folders:
+        found, _lost = discover(folder)
+        if not found:
+            raise Va2pddlError(f"{folder}: no PDDL task found (a domain file and its problems)")
+        tasks += [t for t in found if (max_size is None or t.size <= max_size)]
+    tasks = [t for t in tasks if not only or t.name in only]
+    for suite in (n for n in names if n in SUITES):
         for name, size, world in SUITES[suite]():
             if (max_size is not None and size > max_size) or (only and name not in only):
                 continue
@@ -102,6 +116,7 @@ def write_suite(
     if not tasks:
         raise Va2pddlError("no task left: check the suite names, --max-size and --task")
     manifest = [asdict(t) for t in tasks]
+    out.mkdir(parents=True, exist_ok=True)
     (out / "suite.json").write_text(json.dumps(manifest, indent=1), encoding="utf-8")
     return tasks
 

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from ..orchestrate import REACHABILITY
 from . import configs
+from .score import causes
 
 
 def _stop(signum, _frame):
@@ -57,6 +58,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "optimal": e.optimal,
         "minimal": e.minimal,
         "mentions": mentions(report),
+        "causes": causes(report),
     }
 
 

@@ -1,0 +1,57 @@
+"""Whether an explanation names a known flaw: causes(report) lists the literals a report
+gives as its cause, names_flaw(flaw, causes) scores them against what `va2pddl flaws`
+removed.
+
+A cause is a virtual step's effect, a ring atom, a goal-subset atom or an unmet static atom
+(issue 10, section 4). The plan's normal steps and the goal list are no cause.
+"""
+
+from __future__ import annotations
+
+import re
+
+#: (predicate, positive, atom): lower case, no blanks, `?x` for a variable
+Cause = tuple[str, bool, str]
+
+_LITERAL = re.compile(r"(not\s+)?([^\s&()]+)\(([^()]*)\)")
+
+#: the flaw types of `va2pddl flaws`, and whether their truth is one atom
+FLAW_TYPES = ("action", "add_effect", "static_fact", "dynamic_fact")
+ATOM_FLAWS = ("static_fact", "dynamic_fact")
+
+
+def _cause(pred: str, positive: bool, args: str) -> Cause:
+    pred = pred.lower()
+    return pred, positive, f"{pred}({args.replace(' ', '').lower()})"
+
+
+def literals(text: str) -> list[Cause]:
+    """The literals of `robAt(room5) & not isHeld(key1,hand1)`."""
+    return [_cause(m.group(2), not m.group(1), m.group(3)) for m in _LITERAL.finditer(text)]
+
+
+def causes(report: dict) -> list[Cause]:
+    out: list[Cause] = []
+    for step in report.get("virtual_steps", ()):
+        if step.get("atom"):
+            ((pred, _, atom),) = literals(step["atom"])
+            out.append((pred, bool(step["positive"]), atom))
+    for text in [*(report.get("ring") or ()), *(report.get("goal_subset") or ())]:
+        out += literals(text)
+    for text in report.get("static_unmet", ()):
+        out += literals(text)
+    return list(dict.fromkeys(out))
+
+
+def names_flaw(flaw: dict, found: list[Cause]) -> str:
+    """`exact` (a removed fact's very atom, with its polarity), `predicate` (a cause on the
+    flaw's predicate with its polarity; for a removed action, on one of its effects), or
+    `no`."""
+    if flaw.get("type") == "action":
+        wanted = {(p.lower(), bool(pos)) for p, pos in flaw.get("effects", ())}
+    else:
+        wanted = {(str(flaw["predicate"]).lower(), bool(flaw.get("positive", True)))}
+    atom = str(flaw.get("atom") or "").replace(" ", "").lower()
+    if flaw.get("type") in ATOM_FLAWS and any(c[2] == atom and c[1] for c in found):
+        return "exact"
+    return "predicate" if any((c[0], c[1]) in wanted for c in found) else "no"
