@@ -468,9 +468,26 @@ class _Converter:
         pred = self.type_preds.get(t.name) if t is not None and t.is_user_type() else None
         return Atom(pred, (term,)) if pred is not None else None
 
+    def _read_fluents(self) -> set[str]:
+        """The fluents that a precondition, an effect or the goal reads or writes."""
+        from unified_planning.model.walkers import FreeVarsExtractor
+
+        get = FreeVarsExtractor().get
+        exprs = list(self.up.goals)
+        for a in self.up.actions:
+            exprs += getattr(a, "preconditions", [])
+            for e in getattr(a, "effects", []):
+                exprs += [e.fluent, e.value, e.condition]
+        return {f.fluent().name for x in exprs for f in get(x)}
+
     def _check_numeric(self) -> None:
+        """A numeric function is read only as a static action cost; one that nothing reads
+        (the cost of an action a flaw removed) is left out."""
+        used = self._read_fluents()
         for f in self.up.fluents:
-            if not f.type.is_bool_type() and f.name not in (TOTAL_COST, *self.cost_functions):
+            if f.type.is_bool_type() or f.name not in used:
+                continue
+            if f.name not in (TOTAL_COST, *self.cost_functions):
                 raise Va2pddlError(
                     f"numeric fluent {self.names(f.name)} is not supported; only (total-cost) "
                     f"for action costs is",
