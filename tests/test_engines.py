@@ -151,3 +151,103 @@ def test_the_translator_options_of_the_registry_reach_fast_downward():
         assert cmd[at + 1] == SKIP_REORDERING
     assert PLANNERS["fast-downward-opt"].translate_options == ()  # its UP engine takes none
     assert PLANNERS["fd-greedy"].translate_options == PLANNERS["fd-hmax"].translate_options == ()
+
+
+class _Racer:
+    """A scripted member of a race: it answers after `delay` seconds, or at once with
+    `killed` when the race kills it."""
+
+    def __init__(self, outcome, delay: float):
+        import threading
+
+        self.outcome, self.delay, self.stop = outcome, delay, threading.Event()
+        self.running = False
+
+
+def _scripted_race(monkeypatch, racers: dict):
+    import importlib
+
+    from va2pddl.engines import Outcome
+
+    solve_module = importlib.import_module("va2pddl.engines.solve")
+    killed: list[str] = []
+
+    def once(_problem, p, _timeout, started=lambda _e: None):
+        r = racers[p.name]
+        r.running = True
+        started(r)
+        killed_now = r.stop.wait(r.delay)
+        r.running = False
+        return Outcome("error", p.name, reason="killed") if killed_now else r.outcome
+
+    def kill(engine):  # as killing a process group: nothing to do once it has ended
+        if engine.running and not engine.stop.is_set():
+            killed.append(next(n for n, r in racers.items() if r is engine))
+            engine.stop.set()
+
+    monkeypatch.setattr(solve_module, "_solve_once", once)
+    monkeypatch.setattr(solve_module.up_inside, "kill", kill)
+    return solve_module, killed
+
+
+def test_a_provers_proof_ends_the_race_and_the_other_is_killed(monkeypatch):
+    """Unit test of the race with scripted members: fd-blind's proof wins over a lama-first
+    still searching, which is killed; the outcome names the prover."""
+    from va2pddl.engines import Outcome
+
+    solve_module, killed = _scripted_race(
+        monkeypatch,
+        {
+            "fast-downward": _Racer(Outcome("timeout", "fast-downward"), 30),
+            "fd-blind": _Racer(Outcome("unsolvable", "fd-blind", seconds=0.1), 0.1),
+        },
+    )
+    outcome = solve_module.solve(None, PLANNERS["lama+blind"], 60)
+    assert outcome.status == "unsolvable" and outcome.planner == "fd-blind"
+    assert killed == ["fast-downward"] and outcome.seconds < 10
+
+
+def test_a_provers_plan_is_not_taken_so_the_reported_plan_is_lamas(monkeypatch):
+    from va2pddl.engines import Outcome, Step
+
+    solve_module, killed = _scripted_race(
+        monkeypatch,
+        {
+            "fast-downward": _Racer(Outcome("solved", "fast-downward", (Step("b", ()),)), 0.3),
+            "fd-blind": _Racer(Outcome("solved", "fd-blind", (Step("a", ()),)), 0.0),
+        },
+    )
+    outcome = solve_module.solve(None, PLANNERS["lama+blind"], 60)
+    assert outcome.planner == "fast-downward" and outcome.plan == (Step("b", ()),)
+    assert killed == []
+
+
+def test_without_a_plan_or_proof_the_race_gives_the_first_members_answer(monkeypatch):
+    from va2pddl.engines import Outcome
+
+    solve_module, _ = _scripted_race(
+        monkeypatch,
+        {
+            "fast-downward": _Racer(Outcome("timeout", "fast-downward", reason="t"), 0.2),
+            "fd-blind": _Racer(Outcome("error", "fd-blind", reason="memory"), 0.0),
+        },
+    )
+    outcome = solve_module.solve(None, PLANNERS["lama+blind"], 60)
+    assert (outcome.status, outcome.planner) == ("timeout", "fast-downward")
+
+
+_SYMK_LOG = "BOUND: 2147483647 < 2147483647 [0/1 plans], dir: FW\nSearch stopped without"
+
+
+@pytest.mark.parametrize(
+    "log, expected",
+    [
+        (_SYMK_LOG, "unsolvable"),  # the proved bound reached infinity: all was searched
+        ("BOUND: 41 < 2147483647 [0/1 plans]\nSearch stopped without", "unknown"),
+        ("", "unknown"),
+    ],
+)
+def test_symk_exit_12_is_a_proof_only_when_its_bound_reached_infinity(log, expected):
+    rule = PLANNERS["symk-opt"].proof_in_log
+    assert _status(S.UNSOLVABLE_INCOMPLETELY, False, log, rule)[0] == expected
+    assert _status(S.UNSOLVABLE_INCOMPLETELY, False, _SYMK_LOG)[0] == "unknown"  # no rule

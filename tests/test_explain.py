@@ -136,7 +136,13 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
     assert [c["planner"] for c in data["calls"]] == ["fast-downward", "fd-greedy"]
     assert (data["confirmed"], data["optimal"], data["minimal"]) == (True, False, True)
     assert data["virtual_steps"] == [
-        {"action": "full_e_doorStatus", "args": ["door12", "opened"], "kind": "full"}
+        {
+            "action": "full_e_doorStatus",
+            "args": ["door12", "opened"],
+            "kind": "full",
+            "atom": "doorStatus(door12,opened)",
+            "positive": True,
+        }
     ]
 
 

@@ -69,7 +69,13 @@ def test_fast_downward_on_compiled_dsl_output_maps_back_to_case1(runner, tmp_pat
         assert report["status"] == "lack_of_action"
         # the compiled files write PDDL's lower-case names, and these are reported
         assert json.loads(json.dumps(report["virtual_steps"]).lower()) == [
-            {"action": "full_e_doorstatus", "args": ["door12", "opened"], "kind": "full"}
+            {
+                "action": "full_e_doorstatus",
+                "args": ["door12", "opened"],
+                "kind": "full",
+                "atom": "doorstatus(door12,opened)",
+                "positive": True,
+            }
         ]
         assert report["virtual_steps"][0]["action"] == (
             "full_e_doorStatus" if files_given == (d, p) else "full_e_doorstatus"

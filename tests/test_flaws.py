@@ -154,9 +154,7 @@ def test_flaws_are_proved_then_named_by_the_real_stages(tmp_path):
     }
 
 
-def test_the_flaws_command_writes_its_tally_and_refuses_a_folder_without_tasks(
-    runner, tmp_path
-):
+def test_the_flaws_command_writes_its_tally_and_refuses_a_folder_without_tasks(runner, tmp_path):
     empty = tmp_path / "empty"
     empty.mkdir()
     result = runner.invoke(app, ["flaws", str(empty), "-o", str(tmp_path / "out")])

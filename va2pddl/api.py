@@ -22,7 +22,7 @@ from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virt
 MODES = ("fast", "naive")
 DEFAULT_MODE = "fast"
 #: the planners of the fast mode: stage 0, and the stages with virtual actions under `auto`
-SATISFICING = "fast-downward"
+SATISFICING = "lama+blind"
 FAST_PLANNER = "fd-greedy"
 
 

@@ -423,8 +423,10 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
     others = sorted(installed - {p.engine for p in PLANNERS.values()})
     entries = list(PLANNERS.values()) + [resolve_planner(n) for n in others]
     for p in entries:
-        usable = p.engine in installed and (java or "enhsp" not in p.engine)
-        why = "yes" if usable else ("no: java not found" if p.engine in installed else "no")
+        engines = [PLANNERS[m].engine for m in p.members] or [p.engine]
+        here = all(e in installed for e in engines)
+        usable = here and (java or not any("enhsp" in e for e in engines))
+        why = "yes" if usable else ("no: java not found" if here else "no: not installed")
         marks = [
             ("ignores" if f == "action_costs" else "no") if f not in p.supports else "yes"
             for f in FEATURES

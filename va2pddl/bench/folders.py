@@ -47,7 +47,7 @@ def _count_objects(tokens: list[str]) -> int:
     return sum(1 for i, t in enumerate(tokens) if t != "-" and (i == 0 or tokens[i - 1] != "-"))
 
 
-def _pair(domains: list[Path], problems: list[Path]) -> tuple[list[tuple[Path, Path]], list]:
+def _pair(domains: list[Path], problems: list[Path]) -> tuple[list[tuple[Path, Path]], list[Path]]:
     """Each problem with its domain; the problems no domain fits."""
     if len(domains) == 1:
         return [(domains[0], p) for p in problems], []
@@ -55,16 +55,17 @@ def _pair(domains: list[Path], problems: list[Path]) -> tuple[list[tuple[Path, P
     by_number: dict[str, list[Path]] = {}
     for d in domains:
         by_number.setdefault(_number(d.stem) or "", []).append(d)
-    pairs, lost = [], []
+    pairs: list[tuple[Path, Path]] = []
+    lost: list[Path] = []
     for p in problems:
-        d = by_stem.get(p.stem.lower())
-        if d is None:
+        found = by_stem.get(p.stem.lower())
+        if found is None:
             same = by_number.get(_number(p.stem) or "-", [])
-            d = same[0] if len(same) == 1 else None
-        if d is None:
+            found = same[0] if len(same) == 1 else None
+        if found is None:
             lost.append(p)
         else:
-            pairs.append((d, p))
+            pairs.append((found, p))
     return pairs, lost
 
 

@@ -47,6 +47,12 @@ class Planner:
     # skipped, fd-greedy's explanations changed on three tasks of tests/ (one in kind), so
     # only lama-first, whose stage-0 answer is a plan or a proof, takes it (README).
     translate_options: tuple[str, ...] = ()
+    # A regular expression of the log that turns UP's UNSOLVABLE_INCOMPLETELY into a proof:
+    # SymK exits 12 ("search unsolved, incomplete") also when it has searched everything.
+    proof_in_log: str | None = None
+    # A portfolio: these planners side by side, one process each; the first one's plan or
+    # any one's proof wins, and the others are killed (engines.solve.race)
+    members: tuple[str, ...] = ()
 
     @property
     def uses_costs(self) -> bool:
@@ -102,6 +108,32 @@ PLANNERS: dict[str, Planner] = {
             supports=_ALL - {"action_costs"},
             note="lama-first; satisficing, ignores action costs",
             translate_options=(SKIP_REORDERING,),
+        ),
+        Planner(
+            "fd-blind",
+            "fast-downward",
+            (("fast_downward_search_config", "astar(blind())"),),
+            optimal=True,
+            note="Fast Downward A* blind: optimal, and a prover: its no plan is a proof by "
+            "searching every reachable state, after the translator's relaxed check",
+        ),
+        Planner(
+            "symk-opt",
+            "symk-opt",
+            optimal=True,
+            note="SymK bidirectional symbolic search (optional: pip install up-symk); its "
+            "no plan is a proof when the cost bound it proved has reached infinity",
+            # SymK's lower bound on a plan's cost, proved by its search, reached infinity:
+            # `BOUND: 2147483647 < 2147483647 [0/1 plans]` (the bound SymK calls infinite)
+            proof_in_log=r"BOUND: 2147483647 < 2147483647 \[0/",
+        ),
+        Planner(
+            "lama+blind",
+            "",
+            supports=_ALL - {"action_costs"},
+            note="stage 0 of the fast mode: lama-first (finds the plan) beside fd-blind "
+            "(proves no plan), one process each; lama-first's plan or the first proof wins",
+            members=("fast-downward", "fd-blind"),
         ),
         Planner(
             "enhsp",

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import queue
+import re
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
@@ -71,6 +75,12 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
                 return p
         raise PlannerChoiceError(f"no installed planner supports {', '.join(sorted(needed))}")
     p = PLANNERS.get(name) or _from_up(name)
+    absent = [e for e in _engines(p) if e not in oneshot_names()]
+    if absent:
+        raise PlannerChoiceError(
+            f"planner {name} needs the UP engine {absent[0]}, which is not installed"
+            + (": pip install up-symk" if "symk" in absent[0] else "")
+        )
     missing = p.lacks(needed)
     if missing:
         raise PlannerChoiceError(
@@ -78,6 +88,10 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
             f"try --planner {DEFAULT_PLANNER}"
         )
     return p
+
+
+def _engines(p: Planner) -> list[str]:
+    return [PLANNERS[m].engine for m in p.members] if p.members else [p.engine]
 
 
 def _from_up(name: str) -> Planner:
@@ -98,6 +112,8 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     A proof of no plan by a planner with `confirm_with` is checked by that planner in the
     time left; if it disagrees, its answer is returned, with the reason.
     """
+    if p.members:
+        return race(problem, tuple(PLANNERS[m] for m in p.members), timeout)
     outcome = _solve_once(problem, p, timeout)
     if outcome.status != "unsolvable" or p.confirm_with is None:
         return outcome
@@ -118,24 +134,105 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     )
 
 
-def _solve_once(problem: Problem, p: Planner, timeout: float | None) -> Outcome:
+#: held while a call writes its PDDL files or reads its result: UP's expressions are shared
+#: by the whole process, so the calls of a race take turns there and run side by side only
+#: inside their planner processes
+_UP_LOCK = threading.Lock()
+
+
+def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) -> Outcome:
+    """The members side by side, one thread and planner process each. The first member's
+    plan, or any member's proof of no plan, wins, and the others are killed; without one,
+    the first member's answer. The other members are provers: a plan of theirs is not
+    taken, so the plan a run reports does not depend on which process was faster. The
+    outcome names the member that gave it (calls[].planner)."""
+    engines: dict[str, object] = {}
+    done: queue.Queue[Outcome] = queue.Queue()
+
+    def one(p: Planner) -> None:
+        try:
+            done.put(_solve_once(problem, p, timeout, lambda e: engines.__setitem__(p.name, e)))
+        except BaseException as e:  # a thread's error must reach the caller
+            done.put(Outcome("error", p.name, reason=f"{type(e).__name__}: {e}"))
+
+    start = time.perf_counter()
+    threads = [threading.Thread(target=one, args=(m,), daemon=True) for m in members]
+    for t in threads:
+        t.start()
+    answers: dict[str, Outcome] = {}
+    try:
+        while len(answers) < len(members):
+            try:
+                o = done.get(timeout=0.5)  # a wait that an interrupt can end
+            except queue.Empty:
+                continue
+            answers[o.planner] = o
+            if _decides(o, members[0]):
+                break
+    finally:
+        _stop_all(threads, engines)
+    decided = next((o for o in answers.values() if _decides(o, members[0])), None)
+    o = decided or answers.get(members[0].name) or next(iter(answers.values()))
+    inside = sum(a.in_planner for a in answers.values())
+    return replace(o, seconds=time.perf_counter() - start, in_planner=inside)
+
+
+def _decides(o: Outcome, first: Planner) -> bool:
+    return o.status == "unsolvable" or (o.status == "solved" and o.planner == first.name)
+
+
+def _stop_all(threads: list[threading.Thread], engines: dict[str, object]) -> None:
+    """Kill every member's planner process until its thread has ended (a member may still
+    be writing its files when the winner answers)."""
+    while any(t.is_alive() for t in threads):
+        for engine in list(engines.values()):
+            up_inside.kill(engine)
+        for t in threads:
+            t.join(0.05)
+
+
+def _solve_once(
+    problem: Problem,
+    p: Planner,
+    timeout: float | None,
+    started: Callable[[object], None] = lambda _e: None,
+) -> Outcome:
     env = environment()
     start = time.perf_counter()
     params: dict[str, object] = dict(p.params)
     if p.translate_options:
         params["fast_downward_translate_options"] = list(p.translate_options)
-    with env.factory.OneshotPlanner(name=p.engine, params=params) as engine:
+    with _UP_LOCK:
+        engine_cm = env.factory.OneshotPlanner(name=p.engine, params=params)
+    held = [False]
+
+    def release() -> None:  # once the planner's command is ready, or at the end
+        if held[0]:
+            held[0] = False
+            _UP_LOCK.release()
+
+    with engine_cm as engine:
         engine.skip_checks = True  # our registry, not the engine's claim, decides support
-        up_inside.private_sas_file(engine)
+        up_inside.private_sas_file(engine, on_command=release)
+        started(engine)
+        _UP_LOCK.acquire()
+        held[0] = True
         try:
             result = engine.solve(problem, timeout=timeout)
         except BaseException:
             up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
             raise
+        finally:
+            release()
     seconds = time.perf_counter() - start
     in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
     log = "\n".join(m.message for m in result.log_messages or ())
-    status, reason = _status(result.status, result.plan is not None, log)
+    with _UP_LOCK:
+        return _outcome(problem, p, result, log, seconds, in_planner)
+
+
+def _outcome(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:
+    status, reason = _status(result.status, result.plan is not None, log, p.proof_in_log)
     plan = None
     if status == "solved" and not _valid(problem, result.plan):
         status, reason = "error", "the planner returned a plan that does not validate"
@@ -187,8 +284,13 @@ def _relevant_part(problem: Problem, plan) -> Problem:
     return part
 
 
-def _status(up_status: S, has_plan: bool, log: str) -> tuple[str, str]:
-    """Map a UP status to ours, believing a proof of unsolvability only when the log agrees."""
+def _status(
+    up_status: S, has_plan: bool, log: str, proof_in_log: str | None = None
+) -> tuple[str, str]:
+    """Map a UP status to ours, believing a proof of unsolvability only when the log agrees;
+    an incomplete no plan is a proof where the planner's log shows one (`proof_in_log`)."""
+    if up_status == S.UNSOLVABLE_INCOMPLETELY and proof_in_log and re.search(proof_in_log, log):
+        up_status = S.UNSOLVABLE_PROVEN
     if up_status in (S.SOLVED_SATISFICING, S.SOLVED_OPTIMALLY) and has_plan:
         return "solved", ""
     if up_status == S.UNSOLVABLE_PROVEN:

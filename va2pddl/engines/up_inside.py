@@ -16,18 +16,21 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+from collections.abc import Callable
 
 _DRIVER = "fast-downward.py"
 
 
-def private_sas_file(engine) -> None:
-    """Make a Fast Downward engine write `output.sas` beside its plan file."""
+def private_sas_file(engine, on_command: Callable[[], None] = lambda: None) -> None:
+    """Make a Fast Downward engine write `output.sas` beside its plan file. `on_command`
+    is called when UP asks for the planner's command: its PDDL files are written by then."""
     get_cmd = getattr(engine, "_get_cmd", None)
     if get_cmd is None:
         return
 
     def cmd(domain: str, problem: str, plan: str) -> list[str]:
         words = list(get_cmd(domain, problem, plan))
+        on_command()
         driver = next((i for i, w in enumerate(words) if str(w).endswith(_DRIVER)), None)
         if driver is None or "--sas-file" in words:
             return words
