@@ -19,6 +19,9 @@ import sys
 import time
 from pathlib import Path
 
+from va2pddl.bench.folders import discover
+from va2pddl.bench.run import stop
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT.parent / "shared" / "benchmarks" / "unsolvable"
 PLANNERS = "fd-blind,lama+blind,fast-downward,symk-opt"
@@ -28,20 +31,27 @@ def call(domain: Path, problem: Path, planner: str, timeout: float) -> dict:
     cmd = [sys.executable, "-m", "va2pddl.cli", "plan", str(domain), str(problem)]
     cmd += ["--planner", planner, "--timeout", str(timeout), "-f", "json"]
     start = time.perf_counter()
+    # its own session: on a hang, the planners it started die with it
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout + 60)
+        out, errors = proc.communicate(timeout=timeout + 60)
     except subprocess.TimeoutExpired:
+        stop(proc)
         return {"status": "killed", "wall": round(time.perf_counter() - start, 2)}
     wall = round(time.perf_counter() - start, 2)
     try:
-        report = json.loads(proc.stdout)
+        report = json.loads(out)
     except json.JSONDecodeError:
-        last = (proc.stderr.strip().splitlines() or [""])[-1]
+        last = (errors.strip().splitlines() or [""])[-1]
         return {"status": "error", "wall": wall, "error": last}
     return {"status": report["status"], "wall": wall, "planner": report.get("planner")}
 
 
 def table(rows: dict) -> str:
+    if not rows:
+        return "(no task)"
     planners = list(next(iter(rows.values())))
     head = ["task", *planners]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
@@ -74,11 +84,12 @@ def main() -> int:
         print(table(json.loads(args.out.read_text(encoding="utf-8"))))
         return 0
     rows: dict[str, dict] = {}
-    for d in sorted(p for p in args.folder.glob("*/*") if (p / "domain.pddl").exists()):
-        name = f"{d.parent.name}/{d.name}"
+    tasks, _ = discover(args.folder)
+    for t in tasks:
+        name = t.name.split("/", 1)[1]
         rows[name] = {}
         for planner in args.planners.split(","):
-            r = call(d / "domain.pddl", d / "problem.pddl", planner, args.timeout)
+            r = call(Path(t.domain), Path(t.problem), planner, args.timeout)
             rows[name][planner] = r
             print(name, planner, r["status"], r["wall"], r.get("planner", ""), flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -172,10 +172,10 @@ def _scripted_race(monkeypatch, racers: dict):
     solve_module = importlib.import_module("va2pddl.engines.solve")
     killed: list[str] = []
 
-    def once(_problem, p, _timeout, started=lambda _e: None):
+    def once(_problem, p, _timeout, started=lambda _n, _e: None, _over=None):
         r = racers[p.name]
         r.running = True
-        started(r)
+        started(p.name, r)
         killed_now = r.stop.wait(r.delay)
         r.running = False
         return Outcome("error", p.name, reason="killed") if killed_now else r.outcome

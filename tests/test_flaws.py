@@ -154,7 +154,24 @@ def test_flaws_are_proved_then_named_by_the_real_stages(tmp_path):
     }
 
 
-def test_the_flaws_command_writes_its_tally_and_refuses_a_folder_without_tasks(runner, tmp_path):
+def test_a_truth_file_with_a_flaw_of_no_known_kind_is_refused(tmp_path):
+    _copy(ROADS / "domain.pddl", tmp_path / "t" / "domain.pddl")
+    _copy(ROADS / "problem.pddl", tmp_path / "t" / "problem.pddl")
+    (tmp_path / "t" / "truth.json").write_text('{"flaw": {"type": "add_effect"}}')
+    with pytest.raises(api.Va2pddlError, match="truth.json:1:1: `flaw` needs `predicate`"):
+        discover(tmp_path)
+    (tmp_path / "t" / "truth.json").write_text('{"names": "van1"}')
+    with pytest.raises(api.Va2pddlError, match="`names` must be a list of strings"):
+        discover(tmp_path)
+
+
+def test_an_unfinished_variant_is_no_task(tmp_path):
+    _copy(ROADS / "domain.pddl", tmp_path / "t-action-1.part" / "domain.pddl")
+    _copy(ROADS / "problem.pddl", tmp_path / "t-action-1.part" / "problem.pddl")
+    assert discover(tmp_path) == ([], [])
+
+
+def test_the_flaws_command_refuses_a_folder_without_tasks_or_a_full_output(runner, tmp_path):
     empty = tmp_path / "empty"
     empty.mkdir()
     result = runner.invoke(app, ["flaws", str(empty), "-o", str(tmp_path / "out")])
@@ -162,3 +179,10 @@ def test_the_flaws_command_writes_its_tally_and_refuses_a_folder_without_tasks(r
     assert not (tmp_path / "out").exists()
     result = runner.invoke(app, ["flaws", str(tmp_path / "nope"), "-o", str(tmp_path / "out")])
     assert result.exit_code == 2 and "no such folder" in result.output
+    src = tmp_path / "src" / "roads" / "t1"
+    _copy(ROADS / "domain.pddl", src / "domain.pddl")
+    _copy(ROADS / "problem.pddl", src / "problem.pddl")
+    full = tmp_path / "full"
+    (full / "old").mkdir(parents=True)
+    result = runner.invoke(app, ["flaws", str(tmp_path / "src"), "-o", str(full)])
+    assert result.exit_code == 2 and "not empty" in result.output

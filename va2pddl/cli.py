@@ -17,7 +17,14 @@ from rich.table import Table
 from rich.text import Text
 
 from . import api, report
-from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, oneshot_names
+from .engines import (
+    AUTO_ORDER,
+    DEFAULT_PLANNER,
+    FEATURES,
+    PLANNERS,
+    engines_of,
+    oneshot_names,
+)
 from .engines import planner as resolve_planner
 from .errors import ExitCode, Va2pddlError
 from .explain import Explanation
@@ -423,7 +430,7 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
     others = sorted(installed - {p.engine for p in PLANNERS.values()})
     entries = list(PLANNERS.values()) + [resolve_planner(n) for n in others]
     for p in entries:
-        engines = [PLANNERS[m].engine for m in p.members] or [p.engine]
+        engines = engines_of(p)
         here = all(e in installed for e in engines)
         usable = here and (java or not any("enhsp" in e for e in engines))
         why = "yes" if usable else ("no: java not found" if here else "no: not installed")
@@ -470,4 +477,8 @@ def main() -> None:
 from . import cli_bench  # noqa: E402, F401
 
 if __name__ == "__main__":
-    main()
+    # `python -m va2pddl.cli`: this file runs as __main__, and the benchmark commands are
+    # on the app of the module va2pddl.cli, so that is the one to run
+    from va2pddl.cli import main as main_of_the_module
+
+    main_of_the_module()

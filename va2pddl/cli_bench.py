@@ -60,7 +60,9 @@ def bench_cmd(
     try:
         chosen = bench_configs.resolve([c.strip() for c in planners.split(",") if c.strip()])
         folder = export_lab if export_lab is not None else out_dir
-        tasks = suite.write_suite(list(suites or ["cases"]), folder, max_size, list(task or []))
+        tasks = suite.write_suite(
+            list(suites or ["cases"]), folder, max_size, list(task or []), warn=err.print
+        )
     except Va2pddlError as e:
         _fail(e)
     if export_lab is not None:
@@ -137,12 +139,19 @@ def flaws_cmd(
         except Va2pddlError:
             return "unreadable"
 
+    tasks = []
     try:
-        tasks = [t for folder in sources for t in discover(folder)[0]]
+        if out_dir.exists() and any(out_dir.iterdir()):
+            raise Va2pddlError(f"{out_dir}: not empty; give a new folder for the variants")
+        for folder in sources:
+            found, lost = discover(folder)
+            for path in lost:
+                err.print(escape(f"warning: {path}: no domain file beside it fits; left out"))
+            if not found:
+                raise Va2pddlError(f"{folder}: no PDDL task found (a domain file and its problems)")
+            tasks += found
     except Va2pddlError as e:
         _fail(e)
-    if not tasks:
-        _fail(Va2pddlError(f"{sources[0]}: no PDDL task found (a domain file and its problems)"))
     with Progress(console=err) as bar:
         job = bar.add_task("flaws", total=len(tasks) * len(flaws.FLAW_TYPES))
 

@@ -184,6 +184,9 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
             lines.append(f"  no action makes {spaced(atom)} {truth} ({need})")
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
+        if run.findings:
+            lines.append("and no action can make a ring atom true where it is needed:")
+            lines += [f"  {line}" for line in _static(run)]
     if run.verdict == "static_unmet":
         lines.append("static precondition unmet:")
         lines += [f"  {line}" for line in _static(run)]

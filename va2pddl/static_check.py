@@ -53,8 +53,15 @@ def show(atom: Atom) -> str:
     return f"{atom.pred}({','.join(args)})"
 
 
-def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...]) -> Result:
-    """The static preconditions that block every way to `goal` (no findings: none found)."""
+def check(
+    task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...], depth: int = 2
+) -> Result:
+    """The static preconditions that block every way to `goal` (no findings: none found).
+
+    Only a literal that no achiever can reach is reported: the static atoms of an achiever
+    count when every other achiever of the same literal is blocked too (issue 10, section
+    5). `depth` 1 looks at the achievers of the goal only, 2 also at those of their
+    dynamic preconditions (Table 6)."""
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static}
     facts = facts_by_predicate(task.problem)
@@ -83,12 +90,20 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
                 possible.append((a, groundings, g))
             else:
                 first.append(ctx.finding(a, theta, g, None))
-        stuck = any(f.needed == _lit(g, {}) for f in first)
-        if not any(p[2] == g for p in possible) and stuck and not unknown:
-            return Result(_without_kinds(first, task))
-    # Then the achievers of their dynamic preconditions.
-    second: list[Finding] = []
-    for a, groundings, _ in possible:
+        mine = [f for f in first if f.needed == _lit(g, {})]
+        if not any(p[2] == g for p in possible) and mine and not unknown:
+            return Result(_without_kinds(mine, task))
+    if depth < 2:
+        # a goal that some achiever reaches is not blocked by the others' static atoms
+        reached = {_lit(p[2], {}) for p in possible}
+        first = [f for f in first if f.needed not in reached]
+        return Result(_without_kinds(first, task), tuple(dict.fromkeys(unknown)))
+    # Then the achievers of their dynamic preconditions: a goal's findings count when each
+    # of its achievers is blocked, on a static atom or one level down.
+    by_goal: dict[str, list[list[Finding]]] = {}
+    for a, groundings, g in possible:
+        found_here: list[Finding] = []
+        by_goal.setdefault(_lit(g, {}), []).append(found_here)
         for pre in _dynamic_preconditions(a, statics):
             blocked: list[Finding] = []
             for theta in groundings:
@@ -111,7 +126,10 @@ def check(task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...])
                     replace(ctx.finding(b, t, pre, _show(a, theta)), needed=needed)
                     for b, t in achievers
                 ]
-            second += blocked
+            found_here += blocked
+    reached = {g for g, lists in by_goal.items() if not all(lists)}
+    first = [f for f in first if f.needed not in reached]
+    second = [f for g, lists in by_goal.items() if g not in reached for one in lists for f in one]
     # One finding an achiever and need: other groundings of the same action say the same.
     unique: dict[tuple, Finding] = {}
     for finding in first + second:

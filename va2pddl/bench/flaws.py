@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..pddl.sexp import Node, define_items
+from ..pddl.sexp import Node, blank, define_items
 from .score import FLAW_TYPES
 
 __all__ = ["FLAW_TYPES", "make_flaws", "variants"]
@@ -49,29 +49,29 @@ class Tally:
     sources_dropped: list[str] = field(default_factory=list)
 
 
-def _blank(text: str, node: Node, piece: str = "") -> str:
-    """The text with the node's characters turned to blanks (line breaks kept), `piece`
-    written at its start."""
-    body = "".join(c if c == "\n" else " " for c in text[node.start : node.end])
-    return text[: node.start] + piece + body[len(piece) :] + text[node.end :]
+def _cut(text: str, node: Node, piece: str = "") -> str:
+    return blank(text, node.start, node.end, piece)
 
 
 def _atom(node: Node) -> str:
     return f"{node.head}({','.join(i.text for i in node.items[1:])})"
 
 
-def _literals(node: Node, positive: bool = True) -> Iterator[tuple[Node, bool]]:
-    """The atoms of an effect, with their polarity (through and, forall, when)."""
+def _literals(
+    node: Node, positive: bool = True, in_and: bool = False
+) -> Iterator[tuple[Node, bool, bool]]:
+    """The atoms of an effect, with their polarity (through and, forall, when), and
+    whether each is an item of an `and` (else cutting it out needs `(and)` in its place)."""
     head = node.head
     if head == "and":
         for item in node.items[1:]:
-            yield from _literals(item, positive)
+            yield from _literals(item, positive, True)
     elif head == "not" and len(node.items) > 1:
-        yield from _literals(node.items[1], not positive)
+        yield from _literals(node.items[1], not positive, in_and)
     elif head in ("forall", "when") and len(node.items) > 2:
         yield from _literals(node.items[2], positive)
     elif node.items and head not in _NO_ATOM and head:
-        yield node, positive
+        yield node, positive, in_and
 
 
 def _after(items: list[Node], key: str) -> Node | None:
@@ -85,21 +85,21 @@ def variants(domain: str, problem: str) -> dict[str, list[Variant]]:
     """Every variant of each flaw type."""
     actions = [n for n in define_items(domain) if n.head == ":action" and len(n.items) > 1]
     effects = {a.items[1].text: _after(a.items, ":effect") for a in actions}
-    changed = {n.head for e in effects.values() if e is not None for n, _ in _literals(e)}
+    changed = {n.head for e in effects.values() if e is not None for n, _, _ in _literals(e)}
     out: dict[str, list[Variant]] = {t: [] for t in FLAW_TYPES}
     for action in actions:
         name, effect = action.items[1].text, effects[action.items[1].text]
         lits = list(_literals(effect)) if effect is not None else []
-        mine = sorted({(n.head, pos) for n, pos in lits})
+        mine = sorted({(n.head, pos) for n, pos, _ in lits})
         base = {"action": name, "effects": [list(e) for e in mine]}
         if mine:
             pred, pos = next(((p, q) for p, q in mine if q), mine[0])
             flaw = {"type": "action", **base, "predicate": pred, "positive": pos, "atom": None}
-            out["action"].append(Variant("action", _blank(domain, action), problem, flaw))
-        for node, pos in lits:
+            out["action"].append(Variant("action", _cut(domain, action), problem, flaw))
+        for node, pos, in_and in lits:
             if not pos:
                 continue
-            text = _blank(domain, node, "(and)" if node is effect else "")
+            text = _cut(domain, node, "" if in_and else "(and)")
             flaw = {"type": "add_effect", **base, "predicate": node.head, "positive": True}
             flaw["atom"] = _atom(node)  # with the action's variables
             out["add_effect"].append(Variant("add_effect", text, problem, flaw))
@@ -110,7 +110,7 @@ def variants(domain: str, problem: str) -> dict[str, list[Variant]]:
         kind = "dynamic_fact" if fact.head in changed else "static_fact"
         flaw = {"type": kind, "action": None, "effects": [], "predicate": fact.head}
         flaw |= {"positive": True, "atom": _atom(fact)}
-        out[kind].append(Variant(kind, domain, _blank(problem, fact), flaw))
+        out[kind].append(Variant(kind, domain, _cut(problem, fact), flaw))
     return out
 
 
@@ -134,9 +134,10 @@ def make_flaws(
     for task in tasks:
         domain = Path(task.domain).read_text(encoding="utf-8")
         problem = Path(task.problem).read_text(encoding="utf-8")
-        if prove(Path(task.domain), Path(task.problem)) != "solved":
+        status = prove(Path(task.domain), Path(task.problem))
+        if status != "solved":
             tally.sources_dropped.append(task.name)
-            done(f"{task.name}: not solved as it is, no flaws made from it")
+            done(f"{task.name}: {status} as it is, not solved: no flaws made from it")
             continue
         rng = random.Random(f"{seed}:{task.name}")
         for kind, found in variants(domain, problem).items():

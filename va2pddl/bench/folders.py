@@ -85,7 +85,32 @@ def _truth(folder: Path, problem: Path, alone: bool) -> dict | None:
         return None
     if not isinstance(data, dict):
         raise Va2pddlError(f"{path}:1:1: the entry of {problem.name} is no object")
+    _check_truth(path, data)
     return data
+
+
+def _check_truth(path: Path, data: dict) -> None:
+    """The keys that bench reads, with the types it reads them as."""
+    from .score import FLAW_TYPES
+
+    def bad(what: str) -> Va2pddlError:
+        return Va2pddlError(f"{path}:1:1: {what}")
+
+    if "solvable" in data and not isinstance(data["solvable"], bool):
+        raise bad("`solvable` must be true or false")
+    if "status" in data and not isinstance(data["status"], str):
+        raise bad("`status` must be a string")
+    names = data.get("names", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise bad("`names` must be a list of strings")
+    flaw = data.get("flaw")
+    if flaw is not None:
+        if not isinstance(flaw, dict) or flaw.get("type") not in FLAW_TYPES:
+            raise bad(f"`flaw` must be an object whose `type` is one of {', '.join(FLAW_TYPES)}")
+        if flaw["type"] == "action" and not isinstance(flaw.get("effects"), list):
+            raise bad("a removed action's `flaw` needs `effects`, a list of [predicate, positive]")
+        if flaw["type"] != "action" and not isinstance(flaw.get("predicate"), str):
+            raise bad("`flaw` needs `predicate`, a string")
 
 
 def expected(truth: dict | None) -> str:
@@ -106,7 +131,9 @@ def discover(root: Path) -> tuple[list[BenchTask], list[Path]]:
         raise Va2pddlError(f"{root}: no such folder")
     tasks: list[BenchTask] = []
     lost: list[Path] = []
-    for folder in sorted({p.parent for p in root.rglob("*.pddl")}):
+    # a `.part` folder is a variant that `va2pddl flaws` did not finish writing
+    found = {p.parent for p in root.rglob("*.pddl") if not p.parent.name.endswith(".part")}
+    for folder in sorted(found):
         files = sorted(folder.glob("*.pddl"))
         kinds = {f: _kind(f) for f in files}
         domains = [f for f in files if kinds[f] == "domain"]
@@ -122,8 +149,7 @@ def discover(root: Path) -> tuple[list[BenchTask], list[Path]]:
             rel = (folder if alone else problem.with_suffix("")).relative_to(root)
             name = f"{root.name}/{rel}"
             # the domain's name: the folder above a task folder, else the folder itself
-            home = folder.parent if alone else folder
-            family = home.name if home != root.parent else root.name
+            family = (folder.parent if alone else folder).name
             if truth and isinstance(truth.get("flaw"), dict):
                 family = str(truth["flaw"].get("type", family))
             m = _OBJECTS.search(problem.read_text(encoding="utf-8", errors="replace"))

@@ -63,7 +63,7 @@ def parse_worker(content, props):
     static = json.loads(Path("static-properties").read_text())  # the run's own properties
     task = BenchTask(
         static["problem"], static["domain"], static["size"], "", "",
-        static["expected"], tuple(static["names"]),
+        static["expected"], tuple(static["names"]), static.get("truth"),
     )
     props["correct"] = int(correct(task, result))  # the runner's own test of the truth
 
@@ -92,6 +92,7 @@ for task in MATRIX["tasks"]:
         run.set_property("size", task["size"])
         run.set_property("expected", task["status"])
         run.set_property("names", list(task["names"]))
+        run.set_property("truth", task.get("truth"))
 
 exp.add_step("build", exp.build)
 exp.add_step("start", exp.start_runs)

@@ -49,6 +49,7 @@ class Row:
     minimal: bool | None = None
     flaw: str = ""  # the flaw type of a task of `va2pddl flaws`
     names_flaw: str = ""  # exact, predicate or no (bench.score)
+    causes: tuple[str, ...] = ()  # the report's cause literals (bench.score.causes)
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -56,12 +57,15 @@ ANSWERS = ("solved", "lack_of_action", "layout", "lack_of_action_and_layout", "s
 EXPLAINED = ANSWERS[1:]
 
 
+def _flaw(task: BenchTask) -> dict:
+    flaw = (task.truth or {}).get("flaw")
+    return flaw if isinstance(flaw, dict) else {}
+
+
 def flaw_score(task: BenchTask, result: dict) -> str:
     """For a task of `va2pddl flaws`: exact, predicate or no (bench.score); else ''."""
-    flaw = (task.truth or {}).get("flaw")
-    if not isinstance(flaw, dict):
-        return ""
-    return names_flaw(flaw, [tuple(c) for c in result.get("causes", ())])
+    flaw = _flaw(task)
+    return names_flaw(flaw, [tuple(c) for c in result.get("causes", ())]) if flaw else ""
 
 
 def correct(task: BenchTask, result: dict) -> bool:
@@ -69,13 +73,11 @@ def correct(task: BenchTask, result: dict) -> bool:
     flawed task's explanation names its flaw (bench.score). A folder task without truth
     expects `any` answer, a task that truth.json calls unsolvable one that `explained`."""
     status = result.get("status")
-    if flaw_score(task, result):
-        return flaw_score(task, result) != "no"
-    if task.status == "any":
-        return status in ANSWERS
-    if task.status == "explained":
-        return status in EXPLAINED
-    if status != task.status:
+    score = flaw_score(task, result)
+    if score:
+        return score != "no"
+    expected = {"any": ANSWERS, "explained": EXPLAINED}.get(task.status, (task.status,))
+    if status not in expected:
         return False
     mentions = set(result.get("mentions", ()))
     return all(name in mentions for name in task.names)
@@ -125,8 +127,11 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         round(result.get("check_seconds", 0.0), 3),
         result.get("confirmed"),
         result.get("minimal"),
-        str(((task.truth or {}).get("flaw") or {}).get("type", "")),
+        str(_flaw(task).get("type", "")),
         flaw_score(task, result),
+        tuple(
+            atom if positive else f"not {atom}" for _p, positive, atom in result.get("causes", ())
+        ),
     )
 
 

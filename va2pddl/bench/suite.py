@@ -77,7 +77,11 @@ SUITES: dict[str, Callable[[], Iterator[Entry]]] = {
 
 
 def write_suite(
-    names: list[str], out: Path, max_size: int | None = None, only: list[str] | None = None
+    names: list[str],
+    out: Path,
+    max_size: int | None = None,
+    only: list[str] | None = None,
+    warn: Callable[[str], None] = lambda _m: None,
 ) -> list[BenchTask]:
     """Write the tasks of the named suites under out/tasks and out/domains, and the
     manifest out/suite.json. A name that is a folder gives the PDDL tasks in it, read where
@@ -95,7 +99,9 @@ def write_suite(
         raise Va2pddlError(f"{TEMPLATES}: the templates folder is missing; run from a checkout")
     tasks: list[BenchTask] = []
     for folder in folders:
-        found, _lost = discover(folder)
+        found, lost = discover(folder)
+        for path in lost:
+            warn(f"warning: {path}: a problem that no domain file beside it fits; left out")
         if not found:
             raise Va2pddlError(f"{folder}: no PDDL task found (a domain file and its problems)")
         tasks += [t for t in found if (max_size is None or t.size <= max_size)]

@@ -75,7 +75,7 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
                 return p
         raise PlannerChoiceError(f"no installed planner supports {', '.join(sorted(needed))}")
     p = PLANNERS.get(name) or _from_up(name)
-    absent = [e for e in _engines(p) if e not in oneshot_names()]
+    absent = [e for e in engines_of(p) if e not in oneshot_names()]
     if absent:
         raise PlannerChoiceError(
             f"planner {name} needs the UP engine {absent[0]}, which is not installed"
@@ -90,7 +90,8 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
     return p
 
 
-def _engines(p: Planner) -> list[str]:
+def engines_of(p: Planner) -> list[str]:
+    """The UP engines a planner runs: its own, or those of a portfolio's members."""
     return [PLANNERS[m].engine for m in p.members] if p.members else [p.engine]
 
 
@@ -148,10 +149,11 @@ def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) 
     outcome names the member that gave it (calls[].planner)."""
     engines: dict[str, object] = {}
     done: queue.Queue[Outcome] = queue.Queue()
+    over = threading.Event()
 
     def one(p: Planner) -> None:
         try:
-            done.put(_solve_once(problem, p, timeout, lambda e: engines.__setitem__(p.name, e)))
+            done.put(_solve_once(problem, p, timeout, engines.__setitem__, over))
         except BaseException as e:  # a thread's error must reach the caller
             done.put(Outcome("error", p.name, reason=f"{type(e).__name__}: {e}"))
 
@@ -170,10 +172,12 @@ def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) 
             if _decides(o, members[0]):
                 break
     finally:
+        over.set()
         _stop_all(threads, engines)
     decided = next((o for o in answers.values() if _decides(o, members[0])), None)
     o = decided or answers.get(members[0].name) or next(iter(answers.values()))
-    inside = sum(a.in_planner for a in answers.values())
+    # the members ran at the same time: the planners' time is the longest of theirs
+    inside = max(a.in_planner for a in answers.values())
     return replace(o, seconds=time.perf_counter() - start, in_planner=inside)
 
 
@@ -183,52 +187,80 @@ def _decides(o: Outcome, first: Planner) -> bool:
 
 def _stop_all(threads: list[threading.Thread], engines: dict[str, object]) -> None:
     """Kill every member's planner process until its thread has ended (a member may still
-    be writing its files when the winner answers)."""
+    be writing its files when the winner answers); a second interrupt does not stop it."""
+    interrupted: BaseException | None = None
     while any(t.is_alive() for t in threads):
-        for engine in list(engines.values()):
-            up_inside.kill(engine)
-        for t in threads:
-            t.join(0.05)
+        try:
+            for engine in list(engines.values()):
+                up_inside.kill(engine)
+            for t in threads:
+                t.join(0.05)
+        except BaseException as e:  # keep killing, then re-raise
+            interrupted = e
+    if interrupted is not None:
+        raise interrupted
+
+
+class _Cancelled(Exception):
+    """The race was decided before this member's planner started."""
+
+
+class _Turn:
+    """A call's turn at UP's shared expressions (up_inside.take_turns): the calls of a race
+    run side by side only inside their planner processes."""
+
+    def __init__(self, over: threading.Event | None):
+        self.over, self.held = over, False
+
+    def take(self) -> None:
+        _UP_LOCK.acquire()
+        self.held = True
+
+    def give(self) -> None:
+        if self.held:
+            self.held = False
+            _UP_LOCK.release()
+        if self.over is not None and self.over.is_set():
+            raise _Cancelled  # before the planner starts
 
 
 def _solve_once(
     problem: Problem,
     p: Planner,
     timeout: float | None,
-    started: Callable[[object], None] = lambda _e: None,
+    started: Callable[[str, object], None] = lambda _n, _e: None,
+    over: threading.Event | None = None,
 ) -> Outcome:
     env = environment()
     start = time.perf_counter()
     params: dict[str, object] = dict(p.params)
     if p.translate_options:
         params["fast_downward_translate_options"] = list(p.translate_options)
-    with _UP_LOCK:
-        engine_cm = env.factory.OneshotPlanner(name=p.engine, params=params)
-    held = [False]
-
-    def release() -> None:  # once the planner's command is ready, or at the end
-        if held[0]:
-            held[0] = False
+    turn = _Turn(over)
+    try:
+        turn.take()
+        with env.factory.OneshotPlanner(name=p.engine, params=params) as engine:
+            engine.skip_checks = True  # our registry, not the engine's claim, decides support
+            up_inside.private_sas_file(engine)
+            up_inside.take_turns(engine, turn.give, turn.take)
+            started(p.name, engine)
+            try:
+                result = engine.solve(problem, timeout=timeout)
+            except BaseException:
+                up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
+                raise
+            seconds = time.perf_counter() - start
+            in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
+            log = "\n".join(m.message for m in result.log_messages or ())
+            if not turn.held:
+                turn.take()
+            return _outcome(problem, p, result, log, seconds, in_planner)
+    except _Cancelled:
+        return Outcome("error", p.name, reason="the race was decided before it started")
+    finally:
+        if turn.held:
+            turn.held = False
             _UP_LOCK.release()
-
-    with engine_cm as engine:
-        engine.skip_checks = True  # our registry, not the engine's claim, decides support
-        up_inside.private_sas_file(engine, on_command=release)
-        started(engine)
-        _UP_LOCK.acquire()
-        held[0] = True
-        try:
-            result = engine.solve(problem, timeout=timeout)
-        except BaseException:
-            up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
-            raise
-        finally:
-            release()
-    seconds = time.perf_counter() - start
-    in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
-    log = "\n".join(m.message for m in result.log_messages or ())
-    with _UP_LOCK:
-        return _outcome(problem, p, result, log, seconds, in_planner)
 
 
 def _outcome(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:

@@ -9,6 +9,10 @@ unified-planning or up-fast-downward breaks one module loudly (tests/test_engine
    `--sas-file` beside UP's own plan file, in UP's private temporary folder.
 2. UP starts a planner in its own session and keeps the process in `engine._process`; on an
    interrupt its whole process group must die with us.
+3. The members of a race (engines.solve) take turns at UP's shared expressions: a call
+   holds the turn while UP writes its PDDL files and while UP reads its plan, and gives it
+   up while its planner runs. UP's PDDL planners do the first before they ask for the
+   command (`_get_cmd`) and the second in `_plan_from_file`.
 """
 
 from __future__ import annotations
@@ -21,16 +25,14 @@ from collections.abc import Callable
 _DRIVER = "fast-downward.py"
 
 
-def private_sas_file(engine, on_command: Callable[[], None] = lambda: None) -> None:
-    """Make a Fast Downward engine write `output.sas` beside its plan file. `on_command`
-    is called when UP asks for the planner's command: its PDDL files are written by then."""
+def private_sas_file(engine) -> None:
+    """Make a Fast Downward engine write `output.sas` beside its plan file."""
     get_cmd = getattr(engine, "_get_cmd", None)
     if get_cmd is None:
         return
 
     def cmd(domain: str, problem: str, plan: str) -> list[str]:
         words = list(get_cmd(domain, problem, plan))
-        on_command()
         driver = next((i for i, w in enumerate(words) if str(w).endswith(_DRIVER)), None)
         if driver is None or "--sas-file" in words:
             return words
@@ -54,3 +56,24 @@ def kill_group(proc: subprocess.Popen) -> None:
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+
+
+def take_turns(engine, give: Callable[[], None], take: Callable[[], None]) -> bool:
+    """`give` once the PDDL files are written, `take` before the plan is read. False for an
+    engine that is no PDDL planner of UP (it then keeps its turn throughout)."""
+    get_cmd = getattr(engine, "_get_cmd", None)
+    read_plan = getattr(engine, "_plan_from_file", None)
+    if get_cmd is None or read_plan is None:
+        return False
+
+    def cmd(*args):
+        words = get_cmd(*args)
+        give()
+        return words
+
+    def plan(*args):
+        take()
+        return read_plan(*args)
+
+    engine._get_cmd, engine._plan_from_file = cmd, plan
+    return True

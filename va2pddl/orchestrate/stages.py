@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from ..dsl.syntax import Atom, Not, Var, atoms_of
 from ..engines import Outcome, Step
 from ..model import FULL, SEMI
-from ..static_check import check
+from ..static_check import Finding, check
 from ..virtual import ground_effect
 from .calls import Attempt, Caller
 from .checks import minimise, without_full
@@ -124,12 +124,31 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
         if new_goal in goals:
             ring = tuple(goals[goals.index(new_goal) :])
             return _decided(
-                c, "layout", 2, o, so_far, minimal=minimal, ring=ring, needed_for=tuple(links)
+                c,
+                "layout",
+                2,
+                o,
+                so_far,
+                minimal=minimal,
+                ring=ring,
+                needed_for=tuple(links),
+                findings=_ring_statics(c, ring),
             )
         goals.append(new_goal)
     return _unexplained(
         c, 2, Why.GOAL_LIST_LIMIT, f"the goal list grew past {MAX_GOALS}", tuple(goals)
     )
+
+
+def _ring_statics(c: Caller, ring: tuple[Goal, ...]) -> tuple[Finding, ...]:
+    """The ring atoms whose normal achievers are all blocked by static preconditions that
+    no fact meets: a missing static fact behind the ring, which the stages would not reach
+    (issue 10, section 5). Only the achievers of the ring atoms themselves are checked."""
+    found: list[Finding] = []
+    for g in ring:
+        c.progress(f"  checking the static preconditions of the achievers of {show_goal(g)}")
+        found += check(c.task, c.task.domain.actions, g, depth=1).findings
+    return tuple(found)
 
 
 def static(c: Caller, found: Found) -> Run:

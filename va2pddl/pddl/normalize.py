@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import re
 
-from .sexp import ATOM, Node, define_items, parse
+from .sexp import ATOM, Node, blank, define_items, parse
 
 _NAME_CHARS = re.compile(r"[^A-Za-z0-9_\-?:]")
 _KEYWORDS = {
@@ -33,11 +33,6 @@ _KEYWORDS = {
 def up_name(token: str) -> str:
     """The name UP's reader gets for a name of the file."""
     return _NAME_CHARS.sub("_", token)
-
-
-def _blank(text: str, start: int, end: int) -> str:
-    """The text with [start, end) turned to spaces, its line breaks kept."""
-    return text[:start] + re.sub(r"[^\n]", " ", text[start:end]) + text[end:]
 
 
 def _insert_before(text: str, at: int, piece: str) -> str:
@@ -66,7 +61,7 @@ def _constants_first(domain: str) -> str:
     if consts.start < preds.start:
         return domain
     piece = re.sub(r";[^\n]*", "", domain[consts.start : consts.end])  # it joins one line
-    return _insert_before(_blank(domain, consts.start, consts.end), preds.start, piece)
+    return _insert_before(blank(domain, consts.start, consts.end), preds.start, piece)
 
 
 def _no_either_in_predicates(domain: str) -> str:
@@ -97,10 +92,10 @@ def _blank_names(text: str, items: list[Node], drop: set[int]) -> str:
     for names, end in reversed(_groups(items)):
         gone = [n for n in names if id(n) in drop]
         if gone and len(gone) == len(names):
-            text = _blank(text, names[0].start, end)
+            text = blank(text, names[0].start, end)
         else:
             for n in reversed(gone):
-                text = _blank(text, n.start, n.end)
+                text = blank(text, n.start, n.end)
     return text
 
 

@@ -58,3 +58,11 @@ def define_items(text: str, which: str = "domain") -> list[Node]:
     top = parse(text, which)
     define = next((n for n in top if n.head == "define"), None)
     return [] if define is None else define.items[1:]
+
+
+def blank(text: str, start: int, end: int, piece: str = "") -> str:
+    """The text with [start, end) turned to spaces, its line breaks kept, and `piece` (on
+    one line, no longer than the span) written at its start."""
+    body = re.sub(r"[^\n]", " ", text[start:end])
+    room = len(piece) if body.startswith(" " * len(piece)) else 0  # line breaks stay
+    return text[:start] + piece + body[room:] + text[end:]

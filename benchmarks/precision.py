@@ -1,0 +1,111 @@
+"""How many of the causes a report lists are real, on a bench run of flawed tasks
+(`va2pddl flaws`, then `va2pddl bench DIR --out OUT`).
+
+    python3 benchmarks/precision.py OUT [--timeout S] [--max-causes K]
+
+For each run in OUT/results.json and each cause literal it lists (bench.score.causes), a
+cause is *real* when fixing that one literal lets the task be planned (issue 10, section 5):
+an unmet static atom is added to the initial state and the task planned with the normal
+actions; any other literal is planned with the normal actions and the one ground virtual
+action that makes it so, the others off. A static atom with a variable (`road(?a,market)`)
+names no one fact and is counted apart, as `open`, and so is a call that ends without a
+plan or a proof. Writes OUT/precision.json and prints the figures per flaw type.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from va2pddl import api
+from va2pddl.bench.score import literals
+from va2pddl.dsl.syntax import Atom, Const
+from va2pddl.engines import PLANNERS, solve
+from va2pddl.model import Task
+from va2pddl.pddl import to_up
+from va2pddl.virtual import Target, allow_only
+
+PROVER = "lama+blind"
+
+
+def real(task: Task, cause: str, timeout: float) -> str:
+    """`real`, `not real`, or `open` (a variable, or a call without an answer)."""
+    found = literals(cause)
+    if len(found) != 1 or "?" in cause:
+        return "open"
+    ((name, positive, atom),) = found
+    args = atom[len(name) + 1 : -1].split(",")
+    preds = {p.name.lower(): p for p in task.domain.predicates}
+    objects = {o.lower(): o for o in task.objects}
+    if name not in preds or any(a not in objects for a in args if a):
+        return "open"
+    pred = preds[name]
+    ground = tuple(objects[a] for a in args if a)
+    assert task.problem is not None
+    if pred.static:
+        if not positive:
+            return "open"
+        init = (*task.problem.init, Atom(pred.name, tuple(Const(a) for a in ground)))
+        fixed = Task(task.domain, replace(task.problem, init=init))
+        status = api.plan(fixed, PROVER, timeout).outcome.status
+    else:
+        vset = api.virtual(task)
+        target = Target(pred.name, positive)
+        v = next((a for a in vset.all if a.target == target), None)
+        if v is None:
+            return "open"
+        fixed, kept = allow_only(task, vset.all, frozenset({(v.name, ground)}))
+        problem = to_up(fixed, task.domain.actions + kept)
+        status = solve(problem, PLANNERS[PROVER], timeout).status
+    return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", type=Path, help="the folder of a bench run on flawed tasks")
+    ap.add_argument("--timeout", type=float, default=30.0, help="seconds a check")
+    ap.add_argument("--max-causes", type=int, default=8, help="causes checked a run")
+    args = ap.parse_args()
+    rows = json.loads((args.out / "results.json").read_text(encoding="utf-8"))
+    suite = json.loads((args.out / "suite.json").read_text(encoding="utf-8"))
+    tasks = {t["name"]: t for t in suite}
+    checked: dict[str, dict] = {}
+    for row in rows:
+        if not row["flaw"] or not row["causes"]:
+            continue
+        t = tasks[row["task"]]
+        task = api.load(t["domain"], t["problem"])
+        verdicts = {c: real(task, c, args.timeout) for c in row["causes"][: args.max_causes]}
+        checked[f"{row['task']} {row['config']}"] = {"flaw": row["flaw"], "causes": verdicts}
+        print(row["task"], verdicts, flush=True)
+    summary = {}
+    for flaw in dict.fromkeys(v["flaw"] for v in checked.values()):
+        verdicts = [x for v in checked.values() if v["flaw"] == flaw for x in v["causes"].values()]
+        decided = [x for x in verdicts if x != "open"]
+        summary[flaw] = {
+            "causes": len(verdicts),
+            "real": decided.count("real"),
+            "not_real": decided.count("not real"),
+            "open": len(verdicts) - len(decided),
+            "precision": round(decided.count("real") / len(decided), 3) if decided else None,
+        }
+    everything = [x for v in checked.values() for x in v["causes"].values()]
+    decided = [x for x in everything if x != "open"]
+    summary["all"] = {
+        "causes": len(everything),
+        "real": decided.count("real"),
+        "not_real": decided.count("not real"),
+        "open": len(everything) - len(decided),
+        "precision": round(decided.count("real") / len(decided), 3) if decided else None,
+    }
+    out = {"command": vars(args) | {"out": args.out.name}, "summary": summary, "runs": checked}
+    (args.out / "precision.json").write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    print(json.dumps(summary, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,63 @@
+"""Stage 3's static check on small DSL tasks written here: only a literal that no achiever
+can reach is reported (issue 10, section 5)."""
+
+from __future__ import annotations
+
+from va2pddl import api
+from va2pddl.static_check import check, show
+
+DOMAIN = """
+static { item(I). ticket(T). gate(G). key(K). }
+dynamic {
+  has(I) : item(I).
+  inside(I) : item(I).
+  open(G) : gate(G).
+}
+action {
+  name: pass(I, T).
+  precondition: has(I) & ticket(T).
+  effect: inside(I).
+}
+action {
+  name: walk(I, G).
+  precondition: has(I) & gate(G) & open(G).
+  effect: inside(I).
+}
+action {
+  name: unlock(G, K).
+  precondition: gate(G) & key(K).
+  effect: open(G).
+}
+"""
+
+
+def _task(tmp_path, init: str):
+    path = tmp_path / "task.va"
+    path.write_text(DOMAIN + f"init {{ item(a). {init} }}\ngoal {{ inside(a). }}\n")
+    return api.load(path)
+
+
+def _unmet(task, depth=2) -> list[str]:
+    result = check(task, task.domain.actions, task.problem.goal, depth)
+    return sorted({show(a) for f in result.findings for a in f.unmet})
+
+
+def test_an_achiever_blocked_where_another_reaches_the_goal_is_no_cause(tmp_path):
+    """pass(a, T) lacks a ticket, but walk(a, g1) gets in: no static cause."""
+    assert _unmet(_task(tmp_path, "gate(g1). has(a). open(g1).")) == []
+
+
+def test_when_every_achiever_is_blocked_each_ones_atoms_are_the_cause(tmp_path):
+    """No ticket and no gate: both ways in are blocked, at the first level already."""
+    task = _task(tmp_path, "has(a).")
+    assert _unmet(task) == _unmet(task, depth=1) == ["gate(?G)", "ticket(?T)"]
+
+
+def test_a_second_level_block_counts_with_the_first_level_ones(tmp_path):
+    """The gate is shut and no key opens it: walk is blocked one level down on key(?K),
+    and pass lacks its ticket, so no way in is left and both are the cause. At the first
+    level alone walk may get in, so nothing is reported; with a key, walk gets in."""
+    task = _task(tmp_path, "gate(g1). has(a).")
+    assert _unmet(task) == ["key(?K)", "ticket(?T)"]
+    assert _unmet(task, depth=1) == []
+    assert _unmet(_task(tmp_path, "gate(g1). has(a). key(k1).")) == []
