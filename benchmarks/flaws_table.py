@@ -1,0 +1,52 @@
+"""The Markdown tables of RESULTS.md for a bench run on flawed tasks: per flaw type, how
+often the explanation names the flaw, on its predicate and (a removed fact) its atom, the
+statuses, the median wall and the precision of the causes listed.
+
+    python3 benchmarks/flaws_table.py benchmarks/flaws
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+from collections import Counter
+from pathlib import Path
+
+from va2pddl.bench.score import ATOM_FLAWS
+
+
+def main(folder: Path) -> int:
+    rows = json.loads((folder / "results.json").read_text(encoding="utf-8"))
+    precision_file = folder / "precision.json"
+    precision = {}
+    if precision_file.exists():
+        precision = json.loads(precision_file.read_text(encoding="utf-8"))["summary"]
+    flaws = list(dict.fromkeys(r["flaw"] for r in rows if r["flaw"]))
+    head = ["flaw", "tasks", "names the predicate", "names the atom", "median wall s"]
+    head += ["statuses", "causes real / checked (open)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for flaw in [*flaws, "all"]:
+        mine = [r for r in rows if r["flaw"] and (flaw == "all" or r["flaw"] == flaw)]
+        named = sum(r["names_flaw"] in ("exact", "predicate") for r in mine)
+        atoms = [r for r in mine if r["flaw"] in ATOM_FLAWS]
+        exact = sum(r["names_flaw"] == "exact" for r in atoms)
+        statuses = Counter(r["status"] for r in mine)
+        p = precision.get(flaw, {})
+        checked = p.get("real", 0) + p.get("not_real", 0)
+        cells = [
+            flaw,
+            len(mine),
+            f"{named} ({named / len(mine):.0%})",
+            f"{exact}/{len(atoms)} ({exact / len(atoms):.0%})" if atoms else "-",
+            round(statistics.median(r["wall"] for r in mine), 2),
+            ", ".join(f"{k} {v}" for k, v in statuses.most_common()),
+            f"{p.get('real', 0)}/{checked} ({p.get('open', 0)})" if p else "-",
+        ]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(Path(sys.argv[1] if len(sys.argv) > 1 else "benchmarks/flaws")))
