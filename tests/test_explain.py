@@ -118,6 +118,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "unknown_achievers",
         "needed_for",
         "goal_subset",
+        "no_action_for",
         "reason",
         "notes",
         "calls",

@@ -61,3 +61,33 @@ def test_a_second_level_block_counts_with_the_first_level_ones(tmp_path):
     assert _unmet(task) == ["key(?K)", "ticket(?T)"]
     assert _unmet(task, depth=1) == []
     assert _unmet(_task(tmp_path, "gate(g1). has(a). key(k1).")) == []
+
+
+SHUTTLE = """(define (domain shuttle)
+  (:requirements :typing)
+  (:types place vehicle)
+  (:constants depot farm market - place)
+  (:predicates (at ?v - vehicle ?p - place))
+  (:action to-farm
+    :parameters (?v - vehicle)
+    :precondition (at ?v depot)
+    :effect (and (not (at ?v depot)) (at ?v farm))))
+"""
+
+SHUTTLE_PROBLEM = """(define (problem go) (:domain shuttle)
+  (:objects van - vehicle)
+  (:init (at van depot))
+  (:goal (at van market)))
+"""
+
+
+def test_a_literal_that_no_action_can_make_true_is_a_lack_of_action(tmp_path):
+    """`at` has a producer, so its virtual actions are semi, but no action's effect can
+    be at(van, market) (the one move there was never written): stage 3 says so, in the
+    domain's own atom, instead of "every static precondition can be met"."""
+    (tmp_path / "domain.pddl").write_text(SHUTTLE)
+    (tmp_path / "problem.pddl").write_text(SHUTTLE_PROBLEM)
+    e = api.explain(api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl"))
+    assert (e.status, e.stage, e.confirmed) == ("lack_of_action", 3, True), e.text
+    assert e.to_dict()["no_action_for"] == ["at(van,market)"]
+    assert "no action makes at(van, market) true" in e.text

@@ -55,6 +55,7 @@ class Explanation:
     unknown: tuple[str, ...] = ()  # achievers whose static check did not finish
     needed_for: tuple[str | None, ...] = ()  # the step that needs each later subgoal
     goal_subset: tuple[str, ...] | None = None  # the goal atoms that fail together
+    no_action: tuple[str, ...] = ()  # stage 3: literals no normal action makes so
 
     @property
     def limited(self) -> bool:
@@ -93,6 +94,7 @@ class Explanation:
             "ring": None if self.ring is None else list(self.ring),
             "needed_for": list(self.needed_for),
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
+            "no_action_for": list(self.no_action),
             "static_unmet": list(self.static_unmet),
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,
@@ -128,6 +130,7 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         run.unknown,
         tuple(None if s is None else str(s) for s in run.needed_for),
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
+        tuple(str(g) for g in run.no_action),
     )
 
 
@@ -182,6 +185,13 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
             atom = lit.atom if isinstance(lit, Not) else lit
             need = "1 step of the plan needs it" if times == 1 else f"{times} steps need it"
             lines.append(f"  no action makes {spaced(atom)} {truth} ({need})")
+    if run.no_action:
+        lines.append("lack of action:")
+        for lit in run.no_action:
+            truth = "false" if isinstance(lit, Not) else "true"
+            atom = lit.atom if isinstance(lit, Not) else lit
+            need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
+            lines.append(f"  no action makes {spaced(atom)} {truth} ({need} needs it)")
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
         if run.findings:

@@ -137,6 +137,22 @@ def check(
     return Result(_without_kinds(list(unique.values()), task), tuple(dict.fromkeys(unknown)))
 
 
+def without_achiever(
+    task: Task, actions: tuple[Action, ...], goal: tuple[Atom | Not, ...]
+) -> tuple[Atom | Not, ...]:
+    """The open literals of `goal` that no normal action's effect unifies with: no action
+    makes them so, whatever the state (a lack of action that a schema-level full or semi
+    choice can hide: one airport segment's only move removed, the others' kept)."""
+    assert task.problem is not None
+    init = frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init)
+    ctx = _Context(set(), facts_by_predicate(task.problem), actions, init, task.objects)
+    return tuple(
+        g
+        for g in goal
+        if not ctx.holds(g, {}) and not any(a.kind == NORMAL for a, _ in ctx.achievers(g, {}))
+    )
+
+
 def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:
     """Drop the achievers blocked by a PDDL type alone (`unload(van1, ...)` needs
     `parcel(van1)`: it never applies to that kind of object) where another finding names a

@@ -2,8 +2,9 @@
 gives as its cause, names_flaw(flaw, causes) scores them against what `va2pddl flaws`
 removed.
 
-A cause is a virtual step's effect, a ring atom, a goal-subset atom or an unmet static atom
-(issue 10, section 4). The plan's normal steps and the goal list are no cause.
+A cause is a virtual step's effect, a ring atom, a goal-subset atom, an unmet static atom
+(issue 10, section 4) or a literal that no action makes so (`no_action_for`). The plan's
+normal steps and the goal list are no cause.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ def causes(report: dict) -> list[Cause]:
             out.append((pred, bool(step["positive"]), atom))
     for text in [*(report.get("ring") or ()), *(report.get("goal_subset") or ())]:
         out += literals(text)
-    for text in report.get("static_unmet", ()):
+    for text in [*report.get("static_unmet", ()), *report.get("no_action_for", ())]:
         out += literals(text)
     return list(dict.fromkeys(out))
 

@@ -79,6 +79,8 @@ class Run:
     # the normal step of the plan one level up that needs it, when one does.
     needed_for: tuple[Step | None, ...] = ()
     goal_subset: Goal | None = None  # the goal atoms that fail together, when searched
+    # Stage 3: literals of the last goal that no normal action's effect can make so
+    no_action: Goal = ()
 
     @property
     def limited(self) -> bool:

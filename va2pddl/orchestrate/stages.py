@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from ..dsl.syntax import Atom, Not, Var, atoms_of
 from ..engines import Outcome, Step
 from ..model import FULL, SEMI
-from ..static_check import Finding, check
+from ..static_check import Finding, check, without_achiever
 from ..virtual import ground_effect
 from .calls import Attempt, Caller
 from .checks import minimise, without_full
@@ -171,6 +171,17 @@ def static(c: Caller, found: Found) -> Run:
             confirmed=found.confirmed and not result.unknown,
             notes=found.notes,
             unknown=tuple(result.unknown),
+        )
+    missing = without_achiever(task, actions, goal) if not result.unknown else ()
+    if missing:
+        return Run(
+            "lack_of_action",
+            3,
+            planner,
+            goal_list=found.goal_list,
+            confirmed=found.confirmed,
+            notes=found.notes,
+            no_action=missing,
         )
     if result.unknown:
         why, reason = (
