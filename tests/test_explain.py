@@ -134,7 +134,9 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "planner",
         "purpose",
     }
-    assert [c["planner"] for c in data["calls"]] == ["fast-downward", "fd-greedy"]
+    # stage 0's race names the member that proved it: which one is first varies
+    assert data["calls"][0]["planner"] in ("fast-downward", "fd-blind")
+    assert data["calls"][1]["planner"] == "fd-greedy"
     assert (data["confirmed"], data["optimal"], data["minimal"]) == (True, False, True)
     assert data["virtual_steps"] == [
         {

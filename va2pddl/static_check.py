@@ -154,11 +154,11 @@ def without_achiever(
 
 
 def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:
-    """Drop the achievers blocked by a PDDL type alone (`unload(van1, ...)` needs
-    `parcel(van1)`: it never applies to that kind of object) where another finding names a
-    fact that could be added; a type is no fact a modeller forgets."""
+    """Drop the achievers blocked by a PDDL type (`unload(van1, ...)` needs `parcel(van1)`:
+    it never applies to that kind of object, whatever else it lacks) where another finding
+    names facts that could be added; a type is no fact a modeller forgets."""
     types = {p.name for p in task.domain.predicates if p.is_type}
-    facts = [f for f in findings if any(a.pred not in types for a in f.unmet)]
+    facts = [f for f in findings if f.unmet and all(a.pred not in types for a in f.unmet)]
     return tuple(facts or findings)
 
 
