@@ -66,7 +66,7 @@ def mentions(report: dict) -> list[str]:
     """The names an explanation gives as its cause: the arguments of its virtual steps, of
     its ring atoms and of the steps that need them, and of its unmet static atoms. The
     plan's normal steps and the goal list are no cause, so they do not count."""
-    texts = [*(report["ring"] or []), *report["static_unmet"], *report["no_action_for"]]
+    texts = [*(report["ring"] or []), *report["static_unmet"], *report.get("no_action_for", [])]
     texts += [s for s in report["needed_for"] if s]
     names = {n for s in report["virtual_steps"] for n in s["args"]}
     return sorted(names | {n for text in texts for n in _names(text)})
