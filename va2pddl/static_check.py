@@ -63,15 +63,8 @@ def check(
     5). `depth` 1 looks at the achievers of the goal only, 2 also at those of their
     dynamic preconditions (Table 6)."""
     assert task.problem is not None
-    statics = {p.name for p in task.domain.predicates if p.static}
-    facts = facts_by_predicate(task.problem)
-    ctx = _Context(
-        statics,
-        facts,
-        actions,
-        frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init),
-        task.objects,
-    )
+    ctx = _context(task, actions)
+    statics = ctx.statics
     open_goals = [g for g in goal if not ctx.holds(g, {})]
     unknown: list[str] = []
     # The goal-related actions first.
@@ -143,14 +136,20 @@ def without_achiever(
     """The open literals of `goal` that no normal action's effect unifies with: no action
     makes them so, whatever the state (a lack of action that a schema-level full or semi
     choice can hide: one airport segment's only move removed, the others' kept)."""
-    assert task.problem is not None
-    init = frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init)
-    ctx = _Context(set(), facts_by_predicate(task.problem), actions, init, task.objects)
+    ctx = _context(task, actions)
     return tuple(
         g
         for g in goal
         if not ctx.holds(g, {}) and not any(a.kind == NORMAL for a, _ in ctx.achievers(g, {}))
     )
+
+
+def _context(task: Task, actions: tuple[Action, ...]) -> _Context:
+    """The task's initial facts, static predicates and objects, for `actions`."""
+    assert task.problem is not None
+    statics = {p.name for p in task.domain.predicates if p.static}
+    init = frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init)
+    return _Context(statics, facts_by_predicate(task.problem), actions, init, task.objects)
 
 
 def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:

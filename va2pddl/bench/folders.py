@@ -29,9 +29,8 @@ _NUMBER = re.compile(r"\d+")
 _OBJECTS = re.compile(r"\(\s*:objects\b([^()]*)\)", re.IGNORECASE)
 
 
-def _kind(path: Path) -> str | None:
+def _kind(text: str) -> str | None:
     """domain, problem, or None for a file that is neither."""
-    text = path.read_text(encoding="utf-8", errors="replace")
     text = re.sub(r";[^\n]*", "", text)  # a comment before the define
     m = _DEFINE.search(text)
     return m.group(1).lower() if m else None
@@ -135,7 +134,8 @@ def discover(root: Path) -> tuple[list[BenchTask], list[Path]]:
     found = {p.parent for p in root.rglob("*.pddl") if not p.parent.name.endswith(".part")}
     for folder in sorted(found):
         files = sorted(folder.glob("*.pddl"))
-        kinds = {f: _kind(f) for f in files}
+        texts = {f: f.read_text(encoding="utf-8", errors="replace") for f in files}
+        kinds = {f: _kind(t) for f, t in texts.items()}
         domains = [f for f in files if kinds[f] == "domain"]
         problems = [f for f in files if kinds[f] == "problem"]
         if not domains:
@@ -152,7 +152,7 @@ def discover(root: Path) -> tuple[list[BenchTask], list[Path]]:
             family = (folder.parent if alone else folder).name
             if truth and isinstance(truth.get("flaw"), dict):
                 family = str(truth["flaw"].get("type", family))
-            m = _OBJECTS.search(problem.read_text(encoding="utf-8", errors="replace"))
+            m = _OBJECTS.search(texts[problem])
             size = _count_objects(m.group(1).split() if m else [])
             names = tuple(truth.get("names", ())) if truth else ()
             tasks.append(

@@ -216,10 +216,13 @@ class _Turn:
         _UP_LOCK.acquire()
         self.held = True
 
-    def give(self) -> None:
+    def drop(self) -> None:
         if self.held:
             self.held = False
             _UP_LOCK.release()
+
+    def give(self) -> None:
+        self.drop()
         if self.over is not None and self.over.is_set():
             raise _Cancelled  # before the planner starts
 
@@ -258,9 +261,7 @@ def _solve_once(
     except _Cancelled:
         return Outcome("error", p.name, reason="the race was decided before it started")
     finally:
-        if turn.held:
-            turn.held = False
-            _UP_LOCK.release()
+        turn.drop()
 
 
 def _outcome(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:
