@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .dsl import parse_file
@@ -14,8 +14,12 @@ from .explain import Explanation, explanation
 from .ground_kinds import ground_kinds as split_kinds
 from .model import SEMI, Task, build, features
 from .orchestrate import MAX_CHECKS, Caller, Solver, confirm, orchestrate, plan_verdict
+from .orchestrate import alternatives as find_alternatives
 from .pddl import to_up, write_pddl
 from .pddl.read import is_pddl, read_pddl
+from .repair import DEFAULT_BOUNDS as REPAIR_BOUNDS
+from .repair import Bounds
+from .repair import search as repair_search
 from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virtual_actions
 
 #: how `explain` runs the stages (see explain's docstring)
@@ -81,6 +85,14 @@ def compile_pddl(
         out_dir,
         with_problem=task.problem is not None,
     )
+
+
+def write_repair(e: Explanation, out_dir: str | Path, name: str = "task") -> list[Path]:
+    """Write the task as the best verified repair of `e` leaves it: domain.pddl and
+    problem.pddl, for any planner to check."""
+    if not e.repairs:
+        raise Va2pddlError(f"{out_dir}: not written: no repair was verified")
+    return write_pddl(to_up(e.repairs[0].task, name=name), out_dir)
 
 
 @dataclass(frozen=True)
@@ -180,6 +192,8 @@ def explain(
     solver: Solver = solve,
     goal_subset: bool = False,
     ground_kinds: bool | None = None,
+    repair: Bounds = REPAIR_BOUNDS,
+    alternatives: int = 1,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -191,13 +205,19 @@ def explain(
     find the goal atoms that fail together and explain those (orchestrate/subset.py; off
     by default: README, "Goal atoms that fail together"). `ground_kinds`: full or semi
     decided per ground atom (ground_kinds.py); None: on in the fast mode only.
+    `repair`: the bounds of the repair search (repair/; `max_calls` 0: none).
+    `alternatives`: up to this many distinct causes, the first the report itself
+    (orchestrate/alternatives.py).
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
     if max_checks < 0:
         raise Va2pddlError(f"--max-checks must be at least 0, got {max_checks}")
+    if alternatives < 1:
+        raise Va2pddlError(f"--max must be at least 1, got {alternatives}")
     vset = virtual(task, max_steps, no_virtual)
     first, p = _planners(task, vset, planner_name, mode)
+    user = task
     if (mode == "fast") if ground_kinds is None else ground_kinds:
         task, vset = split_kinds(task, vset)
     caller = Caller(
@@ -213,4 +233,14 @@ def explain(
         max_checks=max_checks,
         goal_subset=goal_subset,
     )
-    return explanation(orchestrate(caller), task, vset)
+    run = orchestrate(caller)
+    others = find_alternatives(caller, run, alternatives) if alternatives > 1 else []
+
+    def explained(r):
+        found = repair_search(r, user, vset, solver, first or p, repair, progress)
+        return explanation(r, user, vset, found)
+
+    main = explained(run)
+    if others:
+        main = replace(main, alternatives=tuple(explained(r) for r in others))
+    return main

@@ -31,6 +31,7 @@ from .explain import Explanation
 from .model import FULL, SEMI, features
 from .orchestrate import MAX_CHECKS
 from .pddl.write import write_atomically
+from .repair import MAX_REPAIR_CALLS, REPAIR_SECONDS, Bounds
 
 app = typer.Typer(
     add_completion=False,
@@ -316,11 +317,45 @@ def explain_cmd(
             "stage-0 calls) and explain those.",
         ),
     ] = False,
+    repairs: Annotated[
+        int,
+        typer.Option(
+            "--repairs",
+            min=0,
+            help="Planner calls the repair search may make to verify candidate changes "
+            "(0: no repair search).",
+        ),
+    ] = MAX_REPAIR_CALLS,
+    repair_time: Annotated[
+        float,
+        typer.Option("--repair-time", min=0.1, help="Seconds the repair search may take."),
+    ] = REPAIR_SECONDS,
+    repair_out: Annotated[
+        Path | None,
+        typer.Option(
+            "--repair-out",
+            help="Write the domain and problem of the best verified repair as PDDL here.",
+        ),
+    ] = None,
+    all_causes: Annotated[
+        bool,
+        typer.Option(
+            "--all",
+            help="Report up to --max distinct causes: each further one with the virtual "
+            "steps of the earlier ones switched off.",
+        ),
+    ] = False,
+    max_causes: Annotated[
+        int, typer.Option("--max", min=1, help="How many causes --all reports at most.")
+    ] = 5,
     fmt: FormatReportOpt = ReportFormat.text,
     output: ReportOutOpt = None,
 ) -> None:
-    """Plan; when planning fails, find out why with virtual actions (stages 0 to 3)."""
+    """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
+    which changes, each checked by a planner, would make a plan exist."""
     try:
+        if repair_out is not None and repair_out.exists() and not repair_out.is_dir():
+            raise Va2pddlError(f"{repair_out}: exists and is not a directory")
         task = _load(domain, problem)
         e = api.explain(
             task,
@@ -335,7 +370,16 @@ def explain_cmd(
             max_checks=max_checks,
             goal_subset=goal_subset,
             ground_kinds=ground_kinds,
+            repair=Bounds(repairs, repair_time),
+            alternatives=max_causes if all_causes else 1,
         )
+        if repair_out is not None and e.repairs:
+            for path in api.write_repair(e, repair_out, api.task_name(domain, problem)):
+                err.print(f"repaired task: {escape(str(path))}")
+        elif repair_out is not None:
+            err.print(
+                f"no repair was verified, so nothing was written to {escape(str(repair_out))}"
+            )
     except Va2pddlError as exc:
         _fail(exc)
     _report(e, fmt, output)

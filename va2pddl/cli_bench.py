@@ -95,7 +95,9 @@ def bench_cmd(
     out.print(table)
     flawed = run.flaw_summary(rows)
     if flawed:
-        table = Table(title="flawed tasks: does the explanation name the flaw?")
+        table = Table(
+            title="flawed tasks: is the flaw named, and does a verified repair put it back?"
+        )
         for col in flawed[0]:
             table.add_column(col)
         for line in flawed:

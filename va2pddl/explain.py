@@ -14,8 +14,28 @@ from .dsl.syntax import Atom, Not
 from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import LIMITS, Call, Goal, Run, Why, show_goal
+from .repair import NO_REPAIRS, Repair, Repairs
 from .static_check import show
 from .virtual import VirtualSet, ground_effect
+
+#: the keys of an alternative in the JSON report's `alternatives`
+CAUSE_KEYS = (
+    "status",
+    "stage",
+    "confirmed",
+    "optimal",
+    "minimal",
+    "plan",
+    "virtual_steps",
+    "goal_list",
+    "ring",
+    "needed_for",
+    "goal_subset",
+    "no_action_for",
+    "static_unmet",
+    "repairs",
+    "text",
+)
 
 STATUSES = (
     "solved",
@@ -56,6 +76,9 @@ class Explanation:
     needed_for: tuple[str | None, ...] = ()  # the step that needs each later subgoal
     goal_subset: tuple[str, ...] | None = None  # the goal atoms that fail together
     no_action: tuple[str, ...] = ()  # stage 3: literals no normal action makes so
+    repairs: tuple[Repair, ...] = ()  # verified by a planner, best first
+    repair_cut: str | None = None  # the bound that cut the repair search short
+    alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
 
     @property
     def limited(self) -> bool:
@@ -73,6 +96,12 @@ class Explanation:
 
     def to_dict(self) -> dict:
         """The JSON report: exactly the documented keys (README, "The JSON report")."""
+        own = self._fields()
+        cause = {k: own[k] for k in CAUSE_KEYS}
+        others = [{k: o._fields()[k] for k in CAUSE_KEYS} for o in self.alternatives]
+        return {**own, "alternatives": [cause, *others]}
+
+    def _fields(self) -> dict:
 
         def steps(ss):
             return [{"action": s.action, "args": list(s.args), "kind": s.kind} for s in ss]
@@ -96,6 +125,8 @@ class Explanation:
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "no_action_for": list(self.no_action),
             "static_unmet": list(self.static_unmet),
+            "repairs": [r.to_dict() for r in self.repairs],
+            "repair_search_cut": self.repair_cut,
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,
             "notes": list(self.notes),
@@ -104,13 +135,17 @@ class Explanation:
         }
 
 
-def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
-    """Map a Run to the report, with a short text for a person."""
+def explanation(
+    run: Run, task: Task, vset: VirtualSet, repairs: Repairs = NO_REPAIRS
+) -> Explanation:
+    """Map a Run to the report, with a short text for a person; the repairs searched for
+    it (repair/) are listed best first, the best three in the text."""
     plan = None
     if run.plan is not None:
         plan = tuple(_marked(s, vset) for s in run.plan)
     unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
     lines = _text(run, plan or (), vset, task)
+    lines += _repairs(repairs)
     lines.append(trust(run))
     return Explanation(
         run.verdict,
@@ -120,7 +155,7 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         tuple(show_goal(g) for g in run.goal_list),
         None if run.ring is None else tuple(show_goal(g) for g in run.ring),
         unmet,
-        run.calls,
+        run.calls + repairs.calls,
         "\n".join(lines),
         run.why,
         run.confirmed,
@@ -131,7 +166,23 @@ def explanation(run: Run, task: Task, vset: VirtualSet) -> Explanation:
         tuple(None if s is None else str(s) for s in run.needed_for),
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
         tuple(str(g) for g in run.no_action),
+        repairs.found,
+        repairs.cut,
     )
+
+
+def _repairs(r: Repairs) -> list[str]:
+    """The best three verified repairs, and what bounded the search."""
+    if not r.candidates:
+        return ["no repair found: no change to try follows from this cause"] if r.searched else []
+    if not r.found:
+        lines = [f"no repair found: {r.tried} of {r.candidates} candidates tried, none gave a plan"]
+    else:
+        lines = ["repairs (each checked by a planner):"]
+        lines += [f"  {i}. {x.sentence()}" for i, x in enumerate(r.found[:3], 1)]
+    if r.cut:
+        lines.append(f"the repair search stopped early: {r.cut}")
+    return lines
 
 
 def _marked(step: Step, vset: VirtualSet) -> PlanStep:

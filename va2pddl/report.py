@@ -8,6 +8,7 @@ from rich.markup import escape
 
 from .explain import Explanation, PlanStep
 from .model import NORMAL
+from .repair.changes import describe
 
 _TITLES = {
     "solved": "solved",
@@ -36,10 +37,15 @@ def as_text(e: Explanation) -> str:
         for i, s in enumerate(e.plan, 1):
             step = f"{i:4}. {escape(str(s))}"
             lines.append(step if s.kind == NORMAL else f"[yellow]{step}{_mark(s)}[/]")
-    checks = sum(c.purpose in ("minimise", "recheck", "confirm") for c in e.calls)
+    for i, alt in enumerate(e.alternatives, 2):
+        lines.append(f"[bold]cause {i}: {_TITLES[alt.status]}[/] (stage {alt.stage})")
+        lines += [f"  {escape(line)}" for line in alt.text.splitlines()]
+    calls = [c for x in (e, *e.alternatives) for c in x.calls]
+    checks = sum(c.purpose in ("minimise", "recheck", "confirm") for c in calls)
+    repairs = sum(c.purpose == "repair" for c in calls)
     lines.append(
-        f"planner calls: {len(e.calls)} ({checks} of them re-checks), "
-        f"{sum(c.seconds for c in e.calls):.2f} s"
+        f"planner calls: {len(calls)} ({checks} of them re-checks, {repairs} repair checks), "
+        f"{sum(c.seconds for c in calls):.2f} s"
     )
     return "\n".join(lines)
 
@@ -64,6 +70,15 @@ def as_markdown(e: Explanation) -> str:
         out += ["", "Ring: " + " → ".join(f"`{g}`" for g in (*e.ring, e.ring[0]))]
     if e.static_unmet:
         out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
+    if e.repairs:
+        out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
+        out += ["| ---: | --- | ---: | ---: |"]
+        out += [
+            f"| {i} | {describe(r.changes)} | {r.plan_length} | {r.plan_cost} |"
+            for i, r in enumerate(e.repairs, 1)
+        ]
+    for i, alt in enumerate(e.alternatives, 2):
+        out += ["", f"### Cause {i}: {_TITLES[alt.status]}", "", "```", alt.text, "```"]
     out += [
         "",
         "### Planner calls",

@@ -12,6 +12,7 @@ class Config:
     mode: str  # api.MODES: naive (the paper's stages as they are) or fast
     note: str
     prune: bool | None = None  # None: the mode's default (on in the fast mode)
+    repairs: int | None = None  # the repair search's calls; None: explain's default
 
 
 CONFIGS: dict[str, Config] = {
@@ -44,6 +45,13 @@ CONFIGS: dict[str, Config] = {
             "fast",
             "the default without the pruning",
             prune=False,
+        ),
+        Config(
+            "no-repairs",
+            "auto",
+            "fast",
+            "the default without the repair search (--repairs 0)",
+            repairs=0,
         ),
         Config(
             "naive-pruned",

@@ -18,7 +18,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .score import names_flaw
+from .score import names_flaw, restores
 from .suite import BenchTask
 
 #: seconds a worker gets beyond its own time limit (start-up, the last report) before it
@@ -50,6 +50,10 @@ class Row:
     flaw: str = ""  # the flaw type of a task of `va2pddl flaws`
     names_flaw: str = ""  # exact, predicate or no (bench.score)
     causes: tuple[str, ...] = ()  # the report's cause literals (bench.score.causes)
+    repairs: int = 0  # verified repairs
+    restores: bool | None = None  # a flawed task: one of the best three puts the flaw back
+    repair_seconds: float = 0.0
+    best_repair: str = ""  # the best repair's first change: kind where literal
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -132,6 +136,19 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         tuple(
             atom if positive else f"not {atom}" for _p, positive, atom in result.get("causes", ())
         ),
+        len(result.get("repairs", ())),
+        restores(_flaw(task), result.get("repairs", [])) if _flaw(task) else None,
+        round(result.get("repair_seconds", 0.0), 3),
+        _best(result.get("repairs", [])),
+    )
+
+
+def _best(repairs: list[dict]) -> str:
+    if not repairs:
+        return ""
+    c = repairs[0]
+    return f"{c['kind']} {c['where']} {c['literal']}" + (
+        f" (+{len(c['changes']) - 1})" if len(c["changes"]) > 1 else ""
     )
 
 
@@ -239,7 +256,10 @@ def flaw_summary(rows: list[Row]) -> list[dict]:
                     "tasks": len(mine),
                     "names_predicate": named,
                     "names_atom": exact if flaw in ATOM_FLAWS else "-",
+                    "repaired": sum(r.repairs > 0 for r in mine),
+                    "restored": sum(bool(r.restores) for r in mine),
                     "median_wall": round(statistics.median(r.wall for r in mine), 2),
+                    "median_repair": round(statistics.median(r.repair_seconds for r in mine), 2),
                 }
             )
     return out

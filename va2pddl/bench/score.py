@@ -1,6 +1,6 @@
 """Whether an explanation names a known flaw: causes(report) lists the literals a report
 gives as its cause, names_flaw(flaw, causes) scores them against what `va2pddl flaws`
-removed.
+removed, and restores(flaw, repairs) says whether a verified repair puts it back.
 
 A cause is a virtual step's effect, a ring atom, a goal-subset atom, an unmet static atom
 (issue 10, section 4) or a literal that no action makes so (`no_action_for`). The plan's
@@ -56,3 +56,33 @@ def names_flaw(flaw: dict, found: list[Cause]) -> str:
     if flaw.get("type") in ATOM_FLAWS and any(c[2] == atom and c[1] for c in found):
         return "exact"
     return "predicate" if any((c[0], c[1]) in wanted for c in found) else "no"
+
+
+def _norm(text: str) -> str:
+    return text.replace(" ", "").replace("?", "").lower()
+
+
+def restores(flaw: dict, repairs: list[dict], top: int = 3) -> bool:
+    """Whether one of the best `top` repairs puts back what `va2pddl flaws` removed: the
+    very fact (a removed fact); an effect on the flaw's predicate, with its polarity, added
+    to the flaw's action (a removed add effect); an effect or a new action making one of
+    the removed action's effects (a removed action)."""
+    kind = flaw.get("type")
+    for r in repairs[:top]:
+        for c in r.get("changes", ()):
+            lit = str(c.get("literal", ""))
+            positive = not lit.startswith("not ")
+            pred = _norm(lit.removeprefix("not ")).split("(")[0]
+            if kind in ATOM_FLAWS:
+                if c["kind"] == "add_fact" and _norm(lit) == _norm(str(flaw.get("atom", ""))):
+                    return True
+            elif kind == "add_effect":
+                same = (pred, positive) == (str(flaw["predicate"]).lower(), flaw["positive"])
+                if c["kind"] == "add_effect" and same:
+                    if str(c["where"]).lower() == str(flaw.get("action", "")).lower():
+                        return True
+            elif kind == "action" and c["kind"] in ("add_effect", "add_action"):
+                wanted = {(p.lower(), bool(pos)) for p, pos in flaw.get("effects", ())}
+                if (pred, positive) in wanted:
+                    return True
+    return False

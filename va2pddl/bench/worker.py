@@ -31,13 +31,17 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     before = time.perf_counter()
     from .. import api  # Python and UP start-up, recorded apart from the run
     from ..errors import Va2pddlError
+    from ..repair import Bounds
 
     start = time.perf_counter()
     startup = start - before
     try:
         cfg = configs.get(config)
         task = api.load(domain, problem)
-        e = api.explain(task, cfg.planner, timeout=timeout, mode=cfg.mode, prune=cfg.prune)
+        bounds = Bounds() if cfg.repairs is None else Bounds(max_calls=cfg.repairs)
+        e = api.explain(
+            task, cfg.planner, timeout=timeout, mode=cfg.mode, prune=cfg.prune, repair=bounds
+        )
     except Va2pddlError as err:
         return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}
     wall = time.perf_counter() - start
@@ -59,6 +63,9 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "minimal": e.minimal,
         "mentions": mentions(report),
         "causes": causes(report),
+        "repairs": report["repairs"],
+        "repair_seconds": sum(c.seconds for c in e.calls if c.purpose == "repair"),
+        "repair_cut": report["repair_search_cut"],
     }
 
 

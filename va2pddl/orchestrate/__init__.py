@@ -2,6 +2,7 @@
 (calls.py), with the re-checks of plans that a planner did not minimise (checks.py), and
 what one plan alone shows (one_plan.py)."""
 
+from .alternatives import alternatives, used_literals
 from .calls import MAX_CHECKS, REACHABILITY, Attempt, Caller, Solver, cost_aware
 from .one_plan import confirm, plan_verdict
 from .run import LIMITS, Call, Goal, Run, Why, show_goal
@@ -22,9 +23,11 @@ __all__ = [
     "Solver",
     "Stage",
     "Why",
+    "alternatives",
     "confirm",
     "cost_aware",
     "orchestrate",
     "plan_verdict",
     "show_goal",
+    "used_literals",
 ]

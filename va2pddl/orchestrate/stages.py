@@ -209,10 +209,13 @@ STAGES = (
 )
 
 
-def orchestrate(c: Caller) -> Run:
-    """Run the stages in order until one gives a verdict."""
-    found = Found()
+def orchestrate(c: Caller, start: Found | None = None) -> Run:
+    """Run the stages in order until one gives a verdict; from stage 1 on, with what
+    `start` holds, when it is given (stage 0's "no plan" known already)."""
+    found = start or Found()
     for stage in STAGES:
+        if start is not None and stage.number == 0:
+            continue
         if stage.skip(c):
             c.progress(f"stage {stage.number} ({stage.title}): skipped")
             continue

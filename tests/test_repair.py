@@ -1,0 +1,318 @@
+"""Repairs and alternatives (issue 11): unit tests of the changes, the candidates and the
+search with a scripted solver; acceptance tests with the real planners on the templates,
+each repair checked again by another planner on the PDDL that --repair-out writes."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from va2pddl import api
+from va2pddl.cli import app
+from va2pddl.dsl.syntax import Add, Atom, Const, Del, Not, Var
+from va2pddl.engines import PLANNERS, Outcome, Step
+from va2pddl.ground_kinds import ground_kinds as split_kinds
+from va2pddl.orchestrate import Run
+from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
+from va2pddl.repair.changes import describe
+from va2pddl.static_check import Finding
+
+from .conftest import TEMPLATES, load, template
+
+GRIPPER = TEMPLATES / "pddl" / "gripper"
+NO_DROP = (GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem.pddl")
+NO_BALL = (GRIPPER / "domain.pddl", GRIPPER / "problem_no_ball_fact.pddl")
+ROADS = TEMPLATES / "pddl" / "roads"
+
+
+def _atom(pred, *args):
+    return Atom(pred, tuple(Const(a) for a in args))
+
+
+def _vset(task):
+    """The virtual actions as the fast mode has them: full or semi per ground atom."""
+    return split_kinds(task, api.virtual(task))[1]
+
+
+# -- changes ---------------------------------------------------------------------------
+
+
+def test_apply_makes_each_kind_of_change_on_a_copy():
+    task = api.load(*NO_DROP)
+    changes = (
+        Change("add_fact", "init", _atom("at", "Ball1", "roomB")),
+        Change("remove_fact", "init", _atom("free", "left")),
+        Change("remove_goal", "goal", _atom("at", "Ball2", "roomB")),
+        Change(
+            "add_effect",
+            "move",
+            Atom("at", (Var("b"), Var("to"))),
+            params=("b",),
+            requires=(Atom("ball", (Var("b"),)),),
+        ),
+    )
+    fixed = apply(task, changes)
+    assert _atom("at", "Ball1", "roomB") in fixed.problem.init
+    assert _atom("free", "left") not in fixed.problem.init
+    assert _atom("at", "Ball2", "roomB") not in fixed.problem.goal
+    move = next(a for a in fixed.domain.actions if a.name == "move")
+    assert move.params == ("from", "to", "b")
+    assert Add(Atom("at", (Var("b"), Var("to")))) in move.effects
+    assert "ball(?b)" in str(move.precondition).replace("ball(b)", "ball(?b)")
+    # the task itself is left as it was
+    assert _atom("free", "left") in task.problem.init
+    assert next(a for a in task.domain.actions if a.name == "move").params == ("from", "to")
+
+
+def test_describe_gathers_facts_and_names_variables_with_a_question_mark():
+    facts = tuple(Change("add_fact", "init", _atom("at", b, "roomB")) for b in ("b1", "b2"))
+    effect = Change("add_effect", "drive", Not(Atom("at", (Var("t"), Var("from")))))
+    text = describe(facts + (effect,))
+    assert text == (
+        "add at(b1, roomB) and at(b2, roomB) to the initial state; "
+        "add the delete effect at(?t, ?from) to the effects of drive"
+    )
+
+
+# -- candidates ------------------------------------------------------------------------
+
+
+def _lack_run(task, vset, lits):
+    """A stage-1 run whose plan is one full virtual step for each literal."""
+    steps = []
+    for lit in lits:
+        atom = lit.atom if isinstance(lit, Not) else lit
+        sign = "e" if isinstance(lit, Atom) else "d"
+        steps.append(Step(f"full_{sign}_{atom.pred}", tuple(a.name for a in atom.args)))
+    return Run("lack_of_action", 1, "test", plan=tuple(steps), goal_list=(task.problem.goal,))
+
+
+def test_a_missing_drop_is_first_answered_by_the_action_that_undoes_pick():
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB")])
+    first = candidates(run, task, vset)[0]
+    (change,) = first
+    assert change.kind == "add_action" and change.undoes == "pick"
+    undo = change.action
+    # drop, as gripper writes it: carry and at-robby needed; at and free made, carry undone
+    pre = {str(c) for c in undo.precondition.items}
+    assert {"carry(b,g)", "at-robby(r)"} <= pre and "at(b,r)" not in pre
+    assert set(undo.effects) == {
+        Add(Atom("at", (Var("b"), Var("r")))),
+        Add(Atom("free", (Var("g"),))),
+        Del(Atom("carry", (Var("b"), Var("g")))),
+    }
+
+
+def test_a_goal_literal_is_never_offered_as_an_initial_fact():
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    goal_atom = task.problem.goal[0]
+    run = _lack_run(task, vset, [goal_atom])
+    for cand in candidates(run, task, vset):
+        assert all(not (c.kind == "add_fact" and c.literal == goal_atom) for c in cand)
+
+
+def test_an_effect_is_bound_only_to_parameters_that_can_carry_the_arguments():
+    """A truck's missing `at` goes to drive's truck and place parameters, never to the
+    package: the kinds come from the parameters' static atoms and requirements."""
+    task = api.load(ROADS / "domain_no_unload.pddl", ROADS / "problem.pddl")
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "crate1", "market")])
+    effects = [c for (c,) in (x for x in candidates(run, task, vset) if len(x) == 1)]
+    assert effects
+    bound = [c for c in effects if c.kind == "add_effect" and not c.params]
+    for c in bound:
+        assert all(isinstance(t, Var) for t in c.literal.args)
+    with_new = [c for c in effects if c.kind == "add_effect" and c.params]
+    assert with_new and all(c.requires for c in with_new)
+
+
+def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit():
+    task = api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl")
+    vset = _vset(task)
+    finding = Finding(
+        (Atom("road", (Var("a"), Const("market"))),),
+        "drive(van1,?a,market)",
+        "at(van1,market)",
+        None,
+        open=("a",),
+    )
+    run = Run("static_unmet", 3, "test", findings=(finding,), goal_list=(task.problem.goal,))
+    main, fallbacks = tiers(run, task, vset)
+    assert all(c.kind == "add_fact" for cand in main for c in cand)
+    facts = {c.literal for cand in main for c in cand}
+    assert len(facts) > 1
+    assert all(f.pred == "road" and f.args[1] == Const("market") for f in facts)
+    # the fallbacks: the fact as an effect, or an action whose only effect it is
+    assert {c.kind for cand in fallbacks for c in cand} <= {"add_effect", "add_action"}
+    assert any(c.kind == "add_action" for cand in fallbacks for c in cand)
+
+
+# -- the search, with a scripted solver ------------------------------------------------
+
+
+class Script:
+    """A solver that answers `solved` (with a one-step plan) for the candidates whose
+    initial state holds one of `good`, and `unsolvable` otherwise."""
+
+    def __init__(self, good):
+        self.good = set(good)
+        self.calls = 0
+
+    def __call__(self, problem, planner, timeout):
+        self.calls += 1
+        init = {str(k) for k, v in problem.initial_values.items() if v.bool_constant_value()}
+        if init & self.good:
+            return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),))
+        return Outcome("unsolvable", planner.name)
+
+
+def _layout_run(task):
+    ring = ((_atom("carry", "Ball1", "left"),), (_atom("carry", "Ball1", "right"),))
+    return Run("layout", 2, "test", ring=ring, goal_list=(task.problem.goal,))
+
+
+def test_the_search_keeps_only_what_the_planner_solved_and_skips_supersets():
+    task = api.load(*NO_BALL)
+    vset = _vset(task)
+    solver = Script({"carry(Ball1, left)"})
+    r = search(_layout_run(task), task, vset, solver, PLANNERS["fast-downward"])
+    # tried: carry left (solved), carry right (unsolvable); the pair holds a repair: skipped
+    assert [describe(x.changes) for x in r.found] == ["add carry(Ball1, left) to the initial state"]
+    assert (r.tried, solver.calls, r.cut) == (2, 2, None)
+    assert all(c.purpose == "repair" for c in r.calls)
+    assert r.found[0].to_dict()["verified"] is True
+
+
+def test_the_search_says_when_its_call_bound_cut_it_short():
+    task = api.load(*NO_BALL)
+    vset = _vset(task)
+    solver = Script(set())
+    r = search(_layout_run(task), task, vset, solver, PLANNERS["fast-downward"], Bounds(1, 60))
+    assert r.found == () and r.tried == 1 and solver.calls == 1
+    assert r.cut is not None and "--repairs" in r.cut and "untried" in r.cut
+
+
+def test_no_search_for_a_solved_task_or_with_repairs_off():
+    task = api.load(*NO_BALL)
+    vset = _vset(task)
+    solver = Script({"carry(Ball1, left)"})
+    off = search(_layout_run(task), task, vset, solver, PLANNERS["fast-downward"], Bounds(0, 60))
+    solved = search(Run("solved", 0, "test"), task, vset, solver, PLANNERS["fast-downward"])
+    assert off.tried == solved.tried == solver.calls == 0
+
+
+# -- acceptance: the real planners -----------------------------------------------------
+
+
+def _replan(tmp_path, runner, planner="enhsp"):
+    """The repaired PDDL, planned by another planner than the one that verified it."""
+    result = runner.invoke(
+        app,
+        [
+            "plan",
+            str(tmp_path / "domain.pddl"),
+            str(tmp_path / "problem.pddl"),
+            "-p",
+            planner,
+            "-f",
+            "json",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_case3_is_repaired_by_iscard_key14(tmp_path, runner):
+    d, p = template("rooms-case3")
+    out = tmp_path / "repaired"
+    result = runner.invoke(app, ["explain", str(d), str(p), "-f", "json", "--repair-out", str(out)])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    best = data["repairs"][0]
+    assert (best["kind"], best["where"], best["literal"]) == ("add_fact", "init", "isCard(key14)")
+    assert best["verified"] is True and best["plan_length"] > 0
+    assert any(c["purpose"] == "repair" and c["status"] == "solved" for c in data["calls"])
+    # the DSL task, repaired, as PDDL that another planner solves
+    assert "(iscard key14)" in (out / "problem.pddl").read_text().lower()
+    assert _replan(out, runner)["status"] == "solved"
+
+
+def test_gripper_without_drop_is_repaired_by_an_action_and_another_planner_agrees(tmp_path, runner):
+    out = tmp_path / "repaired"
+    result = runner.invoke(
+        app, ["explain", *map(str, NO_DROP), "--repair-out", str(out), "-f", "json"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    kinds = [r["kind"] for r in data["repairs"][:3]]
+    assert data["repairs"][0]["kind"] == "add_action"
+    assert data["repairs"][0]["changes"][0]["action"]["effects"]
+    assert "add_effect" in kinds
+    written = (out / "domain.pddl").read_text().lower()
+    assert "undo_pick" in written
+    answer = _replan(out, runner)
+    assert answer["status"] == "solved"
+    assert any(s["action"] == "undo_pick" for s in answer["plan"])
+
+
+def test_a_missing_initial_fact_is_repaired_by_that_fact():
+    e = api.explain(api.load(*NO_BALL))
+    assert e.status == "static_unmet"
+    best = e.repairs[0]
+    assert [(c.kind, str(c.literal)) for c in best.changes] == [("add_fact", "ball(Ball3)")]
+    assert best.plan_length > 0
+    assert "Add ball(Ball3) to the initial state: then a plan of" in e.text
+
+
+def test_no_repair_search_with_repairs_0(runner):
+    d, p = template("rooms-case3")
+    result = runner.invoke(app, ["explain", str(d), str(p), "-f", "json", "--repairs", "0"])
+    data = json.loads(result.stdout)
+    assert data["repairs"] == [] and data["repair_search_cut"] is None
+    assert not any(c["purpose"] == "repair" for c in data["calls"])
+
+
+def test_repair_out_onto_a_file_is_refused_before_any_planning(tmp_path, runner):
+    target = tmp_path / "taken"
+    target.write_text("x")
+    d, p = template("rooms-case3")
+    result = runner.invoke(app, ["explain", str(d), str(p), "--repair-out", str(target)])
+    assert result.exit_code == 2
+    assert "exists and is not a directory" in result.output
+    assert target.read_text() == "x"
+
+
+@pytest.mark.parametrize("fmt", ["text", "markdown"])
+def test_the_reports_print_the_repairs(runner, fmt):
+    d, p = template("rooms-case3")
+    result = runner.invoke(app, ["explain", str(d), str(p), "-f", fmt])
+    assert result.exit_code == 0
+    if fmt == "text":
+        assert "1. Add isCard(key14) to the initial state: then a plan of" in result.stdout
+    else:
+        assert "### Repairs" in result.stdout and "add isCard(key14)" in result.stdout
+
+
+def test_all_reports_distinct_causes_each_with_its_own_repairs(runner):
+    """Case 2 has more than one ring; each further cause names a literal the others did
+    not, and the JSON lists the report's own cause first."""
+    d, p = template("rooms-case2")
+    e = api.explain(load("rooms-case2"), alternatives=3)
+    assert 1 <= len(e.alternatives) <= 2
+    causes = [e.ring] + [a.ring for a in e.alternatives]
+    assert len(set(causes)) == len(causes)
+    result = runner.invoke(app, ["explain", str(d), str(p), "--all", "--max", "3", "-f", "json"])
+    data = json.loads(result.stdout)
+    assert data["alternatives"][0]["ring"] == data["ring"]
+    assert 2 <= len(data["alternatives"]) <= 3
+    assert all("repairs" in a for a in data["alternatives"])
+
+
+def test_without_all_the_report_is_its_only_alternative():
+    e = api.explain(load("rooms-case3"))
+    assert e.alternatives == ()
+    assert len(e.to_dict()["alternatives"]) == 1

@@ -1,0 +1,143 @@
+"""search(...) -> Repairs: the candidates tried in rank order, each verified by a planner.
+
+A candidate becomes a repair only when the stage-0 planner, on the task with the change
+made, returns a plan that UP's validator accepts (engines.solve validates every plan). The
+search stops at `want` repairs, or where a bound stops it: `max_calls` planner calls, or
+`seconds` in all; `cut` then says which bound left candidates untried.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from ..engines import Planner
+from ..model import Task
+from ..orchestrate import Call, Run, Solver
+from ..pddl import to_up
+from ..virtual import VirtualSet
+from .candidates import Candidate, rank, tiers
+from .changes import Change, apply, describe
+
+#: the defaults of `explain`'s --repairs, --repair-time and of how many repairs are wanted
+MAX_REPAIR_CALLS = 8
+REPAIR_SECONDS = 60.0
+WANTED = 3
+
+
+@dataclass(frozen=True)
+class Repair:
+    changes: tuple[Change, ...]
+    plan_length: int
+    plan_cost: int
+    task: Task = field(compare=False, repr=False)  # the repaired task, for --repair-out
+
+    @property
+    def size(self) -> int:
+        return sum(c.size for c in self.changes)
+
+    def sentence(self) -> str:
+        """`add isCard(key14) to the initial state: then a plan of 9 steps exists`."""
+        what = describe(self.changes)
+        n = self.plan_length
+        then = (
+            "then the goal holds in the initial state"
+            if n == 0
+            else f"then a plan of {n} step{'s' if n > 1 else ''} exists"
+        )
+        return f"{what[0].upper()}{what[1:]}: {then}"
+
+    def to_dict(self) -> dict:
+        first = self.changes[0].to_dict()
+        return {
+            **first,
+            "verified": True,
+            "plan_length": self.plan_length,
+            "plan_cost": self.plan_cost,
+            "size": self.size,
+            "changes": [c.to_dict() for c in self.changes],
+        }
+
+
+@dataclass(frozen=True)
+class Repairs:
+    found: tuple[Repair, ...] = ()
+    tried: int = 0
+    candidates: int = 0
+    cut: str | None = None  # the bound that stopped the search with candidates untried
+    calls: tuple[Call, ...] = ()
+    searched: bool = False  # False: no search was made (solved, unexplained, or off)
+
+
+@dataclass(frozen=True)
+class Bounds:
+    max_calls: int = MAX_REPAIR_CALLS
+    seconds: float = REPAIR_SECONDS
+    want: int = WANTED
+
+
+DEFAULT_BOUNDS = Bounds()
+NO_REPAIRS = Repairs()
+
+
+def search(
+    run: Run,
+    task: Task,
+    vset: VirtualSet,
+    solver: Solver,
+    planner: Planner,
+    bounds: Bounds = DEFAULT_BOUNDS,
+    progress: Callable[[str], None] = lambda _m: None,
+) -> Repairs:
+    """Try the run's candidates (candidates.py) until `bounds` stop the search."""
+    if run.verdict in ("solved", "unexplained") or bounds.max_calls == 0:
+        return Repairs()
+    main, fallbacks = tiers(run, task, vset)
+    cands = main + fallbacks
+    start = time.perf_counter()
+    found: list[Repair] = []
+    calls: list[Call] = []
+    cut = None
+    for i, cand in enumerate(cands):
+        if len(found) >= bounds.want or (found and i >= len(main)):
+            break
+        if any(set(r.changes) <= set(cand) for r in found):
+            continue  # a repair with a part of these changes works already
+        left = bounds.seconds - (time.perf_counter() - start)
+        if len(calls) >= bounds.max_calls or left <= 0:
+            cut = (
+                f"{len(calls)} repair calls made (--repairs)"
+                if len(calls) >= bounds.max_calls
+                else f"the repair time of {bounds.seconds:g} s ran out (--repair-time)"
+            )
+            cut += f"; {len(cands) - i} candidates untried"
+            break
+        repair, call = _verify(task, cand, solver, planner, left, progress)
+        calls.append(call)
+        if repair is not None:
+            found.append(repair)
+    found.sort(key=lambda r: (*rank(r.changes), r.plan_cost))  # stable: then the try order
+    return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), searched=True)
+
+
+def _verify(
+    task: Task, cand: Candidate, solver: Solver, planner: Planner, limit: float, progress
+) -> tuple[Repair | None, Call]:
+    what = describe(cand)
+    progress(f"  repair: {what}")
+    fixed = apply(task, cand)
+    o = solver(to_up(fixed), planner, limit)
+    progress(f"  -> {o.status} in {o.seconds:.2f} s")
+    call = Call(
+        0,
+        what,
+        o.status,
+        round(o.seconds, 3),
+        round(o.in_planner, 3),
+        o.planner or planner.name,
+        "repair",
+    )
+    if o.status != "solved" or o.plan is None:
+        return None, call
+    return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
