@@ -196,6 +196,16 @@ def test_the_search_says_when_its_call_bound_cut_it_short():
     assert r.cut is not None and "--repairs" in r.cut and "untried" in r.cut
 
 
+def test_the_search_says_when_its_time_ran_out():
+    task = api.load(*NO_BALL)
+    solver = Script({"carry(Ball1, left)"})
+    r = search(
+        _layout_run(task), task, _vset(task), solver, PLANNERS["fast-downward"], Bounds(8, 0)
+    )
+    assert r.found == () and solver.calls == 0
+    assert r.cut is not None and "--repair-time" in r.cut
+
+
 def test_no_search_for_a_solved_task_or_with_repairs_off():
     task = api.load(*NO_BALL)
     vset = _vset(task)
@@ -272,7 +282,7 @@ def test_no_repair_search_with_repairs_0(runner):
     d, p = template("rooms-case3")
     result = runner.invoke(app, ["explain", str(d), str(p), "-f", "json", "--repairs", "0"])
     data = json.loads(result.stdout)
-    assert data["repairs"] == [] and data["repair_search_cut"] is None
+    assert data["repairs"] == [] and data["repair_search"] is None
     assert not any(c["purpose"] == "repair" for c in data["calls"])
 
 

@@ -237,7 +237,9 @@ def explain(
     others = find_alternatives(caller, run, alternatives) if alternatives > 1 else []
 
     def explained(r):
-        found = repair_search(r, user, vset, solver, first or p, repair, progress)
+        left = caller.total_left()
+        bounds = repair if left is None else replace(repair, seconds=min(repair.seconds, left))
+        found = repair_search(r, user, vset, solver, first or p, bounds, progress)
         return explanation(r, user, vset, found)
 
     main = explained(run)

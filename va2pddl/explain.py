@@ -77,7 +77,7 @@ class Explanation:
     goal_subset: tuple[str, ...] | None = None  # the goal atoms that fail together
     no_action: tuple[str, ...] = ()  # stage 3: literals no normal action makes so
     repairs: tuple[Repair, ...] = ()  # verified by a planner, best first
-    repair_cut: str | None = None  # the bound that cut the repair search short
+    repair_search: Repairs = NO_REPAIRS  # how the repair search went
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
 
     @property
@@ -126,7 +126,13 @@ class Explanation:
             "no_action_for": list(self.no_action),
             "static_unmet": list(self.static_unmet),
             "repairs": [r.to_dict() for r in self.repairs],
-            "repair_search_cut": self.repair_cut,
+            "repair_search": None
+            if not self.repair_search.searched
+            else {
+                "candidates": self.repair_search.candidates,
+                "tried": self.repair_search.tried,
+                "cut": self.repair_search.cut,
+            },
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,
             "notes": list(self.notes),
@@ -167,7 +173,7 @@ def explanation(
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
         tuple(str(g) for g in run.no_action),
         repairs.found,
-        repairs.cut,
+        repairs,
     )
 
 
@@ -180,6 +186,12 @@ def _repairs(r: Repairs) -> list[str]:
     else:
         lines = ["repairs (each checked by a planner):"]
         lines += [f"  {i}. {x.sentence()}" for i, x in enumerate(r.found[:3], 1)]
+    open_calls = sum(c.status not in ("solved", "unsolvable") for c in r.calls)
+    if open_calls:
+        lines.append(
+            f"{open_calls} repair check{'s' if open_calls > 1 else ''} ended with neither a "
+            "plan nor a proof: not counted as repairs"
+        )
     if r.cut:
         lines.append(f"the repair search stopped early: {r.cut}")
     return lines

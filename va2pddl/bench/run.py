@@ -54,6 +54,7 @@ class Row:
     restores: bool | None = None  # a flawed task: one of the best three puts the flaw back
     repair_seconds: float = 0.0
     best_repair: str = ""  # the best repair's first change: kind where literal
+    repair_note: str = ""  # where none was verified: why (no candidate; tried; the bound)
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -140,7 +141,18 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         restores(_flaw(task), result.get("repairs", [])) if _flaw(task) else None,
         round(result.get("repair_seconds", 0.0), 3),
         _best(result.get("repairs", [])),
+        _repair_note(result),
     )
+
+
+def _repair_note(result: dict) -> str:
+    search = result.get("repair_search")
+    if result.get("repairs") or not search:
+        return ""
+    if not search["candidates"]:
+        return "no candidate"
+    note = f"{search['tried']} of {search['candidates']} tried, none gave a plan"
+    return note + (f"; {search['cut']}" if search["cut"] else "")
 
 
 def _best(repairs: list[dict]) -> str:

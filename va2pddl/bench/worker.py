@@ -65,7 +65,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "causes": causes(report),
         "repairs": report["repairs"],
         "repair_seconds": sum(c.seconds for c in e.calls if c.purpose == "repair"),
-        "repair_cut": report["repair_search_cut"],
+        "repair_search": report["repair_search"],
     }
 
 

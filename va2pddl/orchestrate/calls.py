@@ -185,6 +185,12 @@ class Caller:
                 )
         return self._pruned
 
+    def total_left(self) -> float | None:
+        """Seconds left of the run's total time limit (None: no limit)."""
+        if self.timeout is None:
+            return None
+        return self.timeout - (time.perf_counter() - self._start)
+
     def _remaining(self) -> float | None:
         limits = [t for t in (self.call_timeout,) if t is not None]
         if self.timeout is not None:

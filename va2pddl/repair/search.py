@@ -109,7 +109,8 @@ def search(
             cut = (
                 f"{len(calls)} repair calls made (--repairs)"
                 if len(calls) >= bounds.max_calls
-                else f"the repair time of {bounds.seconds:g} s ran out (--repair-time)"
+                else f"the repair time of {bounds.seconds:.1f} s ran out (--repair-time, or "
+                "what --timeout left)"
             )
             cut += f"; {len(cands) - i} candidates untried"
             break
