@@ -106,6 +106,17 @@ def test_a_missing_drop_is_first_answered_by_the_action_that_undoes_pick():
     }
 
 
+def test_a_literal_no_action_makes_false_is_answered_by_deletes_and_a_removed_fact():
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    lit = Not(_atom("free", "left"))
+    run = Run("lack_of_action", 3, "test", no_action=(lit,), goal_list=(task.problem.goal,))
+    kinds = {c.kind: c for cand in candidates(run, task, vset) for c in cand}
+    assert kinds["remove_fact"].literal == _atom("free", "left")
+    assert isinstance(kinds["add_effect"].literal, Not)
+    assert "the delete effect free(?" in kinds["add_effect"].sentence()
+
+
 def test_a_goal_literal_is_never_offered_as_an_initial_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)

@@ -234,12 +234,17 @@ def explain(
         goal_subset=goal_subset,
     )
     run = orchestrate(caller)
+    # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans
+    # decide (lama-first): a plan is all a check needs, and one process leaves a core free
+    verifier = first or p
+    if verifier.members:
+        verifier = PLANNERS[verifier.members[0]]
     others = find_alternatives(caller, run, alternatives) if alternatives > 1 else []
 
     def explained(r):
         left = caller.total_left()
         bounds = repair if left is None else replace(repair, seconds=min(repair.seconds, left))
-        found = repair_search(r, user, vset, solver, first or p, bounds, progress)
+        found = repair_search(r, user, vset, solver, verifier, bounds, progress)
         return explanation(r, user, vset, found)
 
     main = explained(run)

@@ -31,7 +31,7 @@ from .explain import Explanation
 from .model import FULL, SEMI, features
 from .orchestrate import MAX_CHECKS
 from .pddl.write import write_atomically
-from .repair import MAX_REPAIR_CALLS, REPAIR_SECONDS, Bounds
+from .repair import MAX_REPAIR_CALLS, REPAIR_CALL_SECONDS, REPAIR_SECONDS, Bounds
 
 app = typer.Typer(
     add_completion=False,
@@ -330,6 +330,10 @@ def explain_cmd(
         float,
         typer.Option("--repair-time", min=0.1, help="Seconds the repair search may take."),
     ] = REPAIR_SECONDS,
+    repair_call_time: Annotated[
+        float,
+        typer.Option("--repair-call-time", min=0.1, help="Seconds one repair check may take."),
+    ] = REPAIR_CALL_SECONDS,
     repair_out: Annotated[
         Path | None,
         typer.Option(
@@ -370,7 +374,7 @@ def explain_cmd(
             max_checks=max_checks,
             goal_subset=goal_subset,
             ground_kinds=ground_kinds,
-            repair=Bounds(repairs, repair_time),
+            repair=Bounds(repairs, repair_time, call_seconds=repair_call_time),
             alternatives=max_causes if all_causes else 1,
         )
         if repair_out is not None and e.repairs:

@@ -7,6 +7,7 @@ from .search import (
     DEFAULT_BOUNDS,
     MAX_REPAIR_CALLS,
     NO_REPAIRS,
+    REPAIR_CALL_SECONDS,
     REPAIR_SECONDS,
     WANTED,
     Bounds,
@@ -18,6 +19,7 @@ from .search import (
 __all__ = [
     "DEFAULT_BOUNDS",
     "NO_REPAIRS",
+    "REPAIR_CALL_SECONDS",
     "KINDS",
     "MAX_REPAIR_CALLS",
     "REPAIR_SECONDS",

@@ -3,7 +3,8 @@
 A candidate becomes a repair only when the stage-0 planner, on the task with the change
 made, returns a plan that UP's validator accepts (engines.solve validates every plan). The
 search stops at `want` repairs, or where a bound stops it: `max_calls` planner calls, or
-`seconds` in all; `cut` then says which bound left candidates untried.
+`seconds` in all (each call at most `call_seconds`); `cut` then says which bound left
+candidates untried.
 """
 
 from __future__ import annotations
@@ -20,9 +21,11 @@ from ..virtual import VirtualSet
 from .candidates import Candidate, rank, tiers
 from .changes import Change, apply, describe
 
-#: the defaults of `explain`'s --repairs, --repair-time and of how many repairs are wanted
+#: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
+#: repairs are wanted
 MAX_REPAIR_CALLS = 8
 REPAIR_SECONDS = 60.0
+REPAIR_CALL_SECONDS = 10.0
 WANTED = 3
 
 
@@ -75,6 +78,7 @@ class Bounds:
     max_calls: int = MAX_REPAIR_CALLS
     seconds: float = REPAIR_SECONDS
     want: int = WANTED
+    call_seconds: float = REPAIR_CALL_SECONDS
 
 
 DEFAULT_BOUNDS = Bounds()
@@ -114,7 +118,8 @@ def search(
             )
             cut += f"; {len(cands) - i} candidates untried"
             break
-        repair, call = _verify(task, cand, solver, planner, left, progress)
+        limit = min(left, bounds.call_seconds)
+        repair, call = _verify(task, cand, solver, planner, limit, progress)
         calls.append(call)
         if repair is not None:
             found.append(repair)
