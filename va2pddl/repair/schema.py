@@ -1,0 +1,204 @@
+"""Changes to the action model that a missing literal suggests (candidates.py ranks them):
+an action that undoes one making the opposite literal, the literal as an effect of an
+action whose parameters can carry its arguments, and an action whose only effect it is.
+
+A parameter can carry an object when the object stands where the parameter stands in
+the static atoms of the action's precondition, and has the unary kinds that the
+requirements of its dynamic atoms put there: a ground action with that object can apply.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from itertools import product
+
+from ..dsl.syntax import Add, And, Atom, Const, Del, Not, Or, Var, When, atoms_of, conjuncts
+from ..model import Action, Task, facts_by_predicate
+from .changes import ADD_ACTION, ADD_EFFECT, Change
+
+Literal = Atom | Not
+Role = tuple[str, int]  # a static predicate and an argument position
+
+
+def undoing(task: Task, lit: Literal) -> list[Change]:
+    """For each action with the literal's opposite as a plain effect, the action that
+    undoes it (changes.py, add_action)."""
+    atom = lit.atom if isinstance(lit, Not) else lit
+    positive = isinstance(lit, Atom)
+    taken = {a.name for a in task.domain.actions}
+    out = []
+    for a in task.domain.actions:
+        if any(isinstance(e, When) for e in a.effects) or isinstance(a.precondition, Or):
+            continue
+        if not any(e.pred == atom.pred and pos != positive for e, pos in a.literal_effects()):
+            continue
+        pre = [c for c in conjuncts(a.precondition) if isinstance(c, (Atom, Not))]
+        if len(pre) != len(conjuncts(a.precondition)):
+            continue
+        plain = [e for e in a.effects if isinstance(e, (Add, Del))]
+        changed = {e.atom for e in plain}
+        kept: list[Atom | Not] = [
+            c for c in pre if (c.atom if isinstance(c, Not) else c) not in changed
+        ]
+        left = [e.atom for e in plain if isinstance(e, Add)]  # the state a leaves
+        effects = tuple(Del(e.atom) if isinstance(e, Add) else Add(e.atom) for e in plain)
+        wanted = Add if positive else Del
+        made = [e.atom for e in effects if isinstance(e, wanted) and e.atom.pred == atom.pred]
+        if not made:
+            continue
+        name = _fresh("undo_" + a.name, tuple(taken))
+        undo = replace(a, name=name, precondition=And((*kept, *left)), effects=effects, span=None)
+        shown: Literal = made[0] if positive else Not(made[0])
+        out.append(Change(ADD_ACTION, name, shown, action=undo, undoes=a.name))
+    return out
+
+
+def effects(task: Task, steps, lit: Literal) -> list[Change]:
+    """The literal as an effect of each action that can carry its arguments (by the kinds
+    its parameters are kept to), or that can with one new parameter; the actions whose
+    steps in the plan bind the arguments the same way first."""
+    atom = lit.atom if isinstance(lit, Not) else lit
+    positive = isinstance(lit, Atom)
+    where = roles(task)
+    pred = task.domain.by_name.get(atom.pred)
+    consts = _constants(task)
+    scored: list[tuple[int, int, int, Change]] = []
+    for n, a in enumerate(task.domain.actions):
+        kinds = param_kinds(a, task)
+        options: list[list[Var | Const | None]] = []
+        for obj in atom.args:
+            assert isinstance(obj, Const)
+            carry: list[Var | Const | None] = [
+                Var(v) for v in a.params if fits(kinds[v], obj, where)
+            ]
+            options.append(carry + ([Const(obj.name)] if obj.name in consts else []))
+        if sum(not o for o in options) > 1:
+            continue
+        for binding in product(*(o or [None] for o in options)):
+            change = _effect_change(a, atom, positive, binding, pred)
+            if change is None:
+                continue
+            bound = [(i, v.name) for i, v in enumerate(binding) if isinstance(v, Var)]
+            match = sum(
+                all(s.args[a.params.index(v)] == atom.args[i].name for i, v in bound)
+                for s in steps
+                if s.action == a.name
+            )
+            scored.append((change.size, -min(match, 1), n, change))
+    scored.sort(key=lambda t: t[:3])
+    return [c for *_k, c in scored]
+
+
+def _effect_change(a: Action, atom: Atom, positive: bool, binding, pred) -> Change | None:
+    """The change that adds atom's predicate over `binding` (None: a new parameter) to a,
+    or None where that changes nothing (the action has the literal already, as an effect or
+    a precondition, or the opposite effect on the very same arguments)."""
+    new: list[str] = []
+    requires: list[Atom] = []
+    args: list[Var | Const] = []
+    for i, v in enumerate(binding):
+        if v is not None:
+            args.append(v)
+            continue
+        head = pred.params[i] if pred is not None and i < len(pred.params) else f"x{i}"
+        name = _fresh(head, a.params)
+        new.append(name)
+        args.append(Var(name))
+        if pred is not None and pred.requirement is not None:
+            for r in conjuncts(pred.requirement):
+                if isinstance(r, Atom) and r.args == (Var(head),):
+                    requires.append(Atom(r.pred, (Var(name),)))
+    effect = Atom(atom.pred, tuple(args))
+    for e_atom, _pos in a.literal_effects():
+        if e_atom == effect:
+            return None  # the same literal (nothing new), or its opposite (it would cancel)
+    for c in conjuncts(a.precondition):
+        if (c == effect and positive) or (isinstance(c, Not) and c.atom == effect and not positive):
+            return None
+    lit: Literal = effect if positive else Not(effect)
+    return Change(ADD_EFFECT, a.name, lit, tuple(new), tuple(requires))
+
+
+def new_action(task: Task, lit: Literal, made: set) -> list[Change]:
+    """An action whose only effect is the literal's predicate, its parameters kept to the
+    kinds the literal's objects have (the virtual action, made a normal one): once for
+    each predicate and polarity."""
+    atom = lit.atom if isinstance(lit, Not) else lit
+    key = (atom.pred, isinstance(lit, Atom))
+    if key not in made:
+        return []
+    made.discard(key)
+    kinds = {p.name for p in task.domain.predicates if p.static and p.arity == 1}
+    facts = facts_by_predicate(task.problem) if task.problem else {}
+    params = tuple(f"x{i}" for i in range(1, len(atom.args) + 1))
+    pre = tuple(
+        Atom(k, (Var(v),))
+        for v, obj in zip(params, atom.args, strict=True)
+        for k in sorted(kinds)
+        if (obj.name,) in facts.get(k, ())
+    )
+    head = Atom(atom.pred, tuple(Var(v) for v in params))
+    effect = Add(head) if isinstance(lit, Atom) else Del(head)
+    name = _fresh(("make_" if isinstance(lit, Atom) else "unmake_") + atom.pred, _names(task))
+    action = Action(name, params, And(pre), (effect,))
+    shown: Literal = head if isinstance(lit, Atom) else Not(head)
+    return [Change(ADD_ACTION, name, shown, action=action)]
+
+
+def param_kinds(a: Action, task: Task) -> dict[str, set[Role]]:
+    """Where each parameter stands in the static atoms of the action's precondition: the
+    kinds of object it is kept to (`ball(?b)`: a ball; `connected(?d, ?r1, ?r2)`: a door
+    in first place); in a dynamic atom, the unary kinds its requirement puts on that place
+    (`handStatus(?g, empty)` with `handStatus(A, B) : hand(A) & ...`: a hand)."""
+    kinds: dict[str, set[Role]] = {v: set() for v in a.params}
+    for c in conjuncts(a.precondition):
+        atom = c.atom if isinstance(c, Not) else c
+        if not isinstance(atom, Atom) or atom.pred not in task.domain.by_name:
+            continue
+        p = task.domain.by_name[atom.pred]
+        for i, t in enumerate(atom.args):
+            if not isinstance(t, Var) or t.name not in kinds:
+                continue
+            if p.static and isinstance(c, Atom):
+                kinds[t.name].add((p.name, i))
+            elif not p.static and p.requirement is not None and i < len(p.params):
+                head = Var(p.params[i])
+                for r in conjuncts(p.requirement):
+                    if isinstance(r, Atom) and r.args == (head,):
+                        kinds[t.name].add((r.pred, 0))
+    return kinds
+
+
+def roles(task: Task) -> dict[Role, set[str]]:
+    """The objects that stand in each place of each initial fact."""
+    out: dict[Role, set[str]] = {}
+    for f in task.problem.init if task.problem else ():
+        for i, t in enumerate(f.args):
+            out.setdefault((f.pred, i), set()).add(t.name)
+    return out
+
+
+def fits(kinds: set[Role], obj: Const, roles: dict[Role, set[str]]) -> bool:
+    """The object can stand where the parameter stands: a ground action can apply."""
+    return all(obj.name in roles.get(k, ()) for k in kinds)
+
+
+def _constants(task: Task) -> set[str]:
+    """The constants the actions name (values such as `opened`): an effect may name them."""
+    lits = [
+        x
+        for a in task.domain.actions
+        for x in [y for y, _p in atoms_of(a.precondition)] + [y for y, _p in a.literal_effects()]
+    ]
+    return {t.name for x in lits for t in x.args if isinstance(t, Const)}
+
+
+def _fresh(head: str, taken: tuple[str, ...]) -> str:
+    name, i = head, 2
+    while name in taken:
+        name, i = f"{head}{i}", i + 1
+    return name
+
+
+def _names(task: Task) -> tuple[str, ...]:
+    return tuple(a.name for a in task.domain.actions)
