@@ -337,3 +337,15 @@ def test_without_all_the_report_is_its_only_alternative():
     e = api.explain(load("rooms-case3"))
     assert e.alternatives == ()
     assert len(e.to_dict()["alternatives"]) == 1
+
+
+def test_all_on_pddl_input_names_where_the_missing_truck_would_be_needed():
+    """Logistics without a truck in city1: one cause is the parcel's ring, another that no
+    truck reaches office1; each alternative is a distinct ring."""
+    logistics = TEMPLATES / "pddl" / "logistics"
+    task = api.load(logistics / "domain.pddl", logistics / "problem_no_truck.pddl")
+    e = api.explain(task, alternatives=4, repair=Bounds(max_calls=0))
+    rings = [e.ring] + [a.ring for a in e.alternatives]
+    assert len(rings) >= 2 and len(set(rings)) == len(rings)
+    assert any(r and any(atom.startswith("at(truck2,") for atom in r) for r in rings)
+    assert all(a.status != "unexplained" for a in e.alternatives)
