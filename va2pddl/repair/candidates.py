@@ -3,20 +3,19 @@
 Each candidate is a tuple of Changes that answers every cause of the run at once; none is
 a repair until a planner has found a plan with it (search.py). Where they come from:
 - a lack of action (a full virtual step, or stage 3's `no_action_for`), for each predicate
-  and polarity: the literal added as an effect of an action whose parameters can carry its
-  arguments by kind (then with one new parameter where none can), or the facts set in the
-  initial state, where one time is enough (never a goal literal: a plan of no steps says
-  nothing of the cause);
+  and polarity: an action that undoes one making the opposite literal, the literal as an
+  effect of an action whose parameters can carry its arguments (then with one new
+  parameter where none can; schema.py), or the facts set in the initial state, where one
+  time is enough (never a goal literal: a plan of no steps says nothing of the cause);
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
   subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses);
 - a static precondition unmet: its static facts added, a variable in them filled with the
-  objects that fit; or such a fact as an effect;
-- goal atoms that fail together: one of them dropped.
-Fallbacks, tried only where no other candidate gave a plan: a static fact as an effect; an
-action whose only effect is a missing literal (the virtual action made a normal one); a
-goal atom dropped.
-The rank: fewest elements changed; at equal size an effect before a fact, and an action
-whose step in the plan already binds the atom's arguments first.
+  objects that fit.
+Fallbacks, tried only where no main candidate gave a plan: an unmet static fact as an
+effect; an action whose only effect is a missing literal (the virtual action made a
+normal one); a goal atom of the goal subset dropped.
+The rank: fewest elements changed; at equal size an action or effect before a fact, and
+an action whose step in the plan already binds the atom's arguments first.
 """
 
 from __future__ import annotations
@@ -42,15 +41,15 @@ _ORDER = {ADD_EFFECT: 0, ADD_ACTION: 0, ADD_FACT: 1, REMOVE_FACT: 1, REMOVE_GOAL
 
 
 def candidates(run: Run, task: Task, vset: VirtualSet) -> list[Candidate]:
-    """Every candidate for the run's causes, in rank order (see the module's docstring):
-    the main ones, then the fallbacks (fallbacks())."""
+    """Every candidate for the run's causes, in rank order: the main ones, then the
+    fallbacks (tiers())."""
     main, rest = tiers(run, task, vset)
     return main + rest
 
 
 def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list[Candidate]]:
     """The main candidates, and the fallbacks that the search tries only when no main
-    one gave a plan: a static fact as an effect, and a goal atom dropped."""
+    one gave a plan (see the module's docstring)."""
     assert task.problem is not None
     steps = run.plan or ()
     lits = {s: ground_effect(vset.by_name[s.action], s.args) for s in steps if _kind(vset, s)}
