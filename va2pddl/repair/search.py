@@ -13,7 +13,10 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ..engines import Planner
+from unified_planning.exceptions import UPException
+
+from ..engines import Outcome, Planner
+from ..errors import Va2pddlError
 from ..model import Task
 from ..orchestrate import Call, Run, Solver
 from ..pddl import to_up
@@ -133,7 +136,12 @@ def _verify(
     what = describe(cand)
     progress(f"  repair: {what}")
     fixed = apply(task, cand)
-    o = solver(to_up(fixed), planner, limit)
+    try:
+        problem = to_up(fixed)
+    except (Va2pddlError, UPException) as e:  # a change the PDDL cannot carry: no repair
+        o = Outcome("error", planner.name, reason=str(e))
+    else:
+        o = solver(problem, planner, limit)
     progress(f"  -> {o.status} in {o.seconds:.2f} s")
     call = Call(
         0,
