@@ -117,6 +117,14 @@ def test_a_literal_no_action_makes_false_is_answered_by_deletes_and_a_removed_fa
     assert "the delete effect free(?" in kinds["add_effect"].sentence()
 
 
+def test_a_fact_that_the_peers_of_a_named_object_have_is_offered():
+    """Ball3 is named by the goal; Ball1 and Ball2 are balls, Ball3 is not."""
+    task = api.load(*NO_BALL)
+    run = Run("layout", 2, "test", goal_list=(task.problem.goal,))
+    facts = [c.literal for cand in candidates(run, task, _vset(task)) for c in cand]
+    assert _atom("ball", "Ball3") in facts
+
+
 def test_a_goal_literal_is_never_offered_as_an_initial_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)
@@ -191,9 +199,10 @@ def test_the_search_keeps_only_what_the_planner_solved_and_skips_supersets():
     vset = _vset(task)
     solver = Script({"carry(Ball1, left)"})
     r = search(_layout_run(task), task, vset, solver, PLANNERS["fast-downward"])
-    # tried: carry left (solved), carry right (unsolvable); the pair holds a repair: skipped
+    # tried: carry left (solved), carry right (unsolvable), and ball(Ball3), which Ball3's
+    # peers have (unsolvable here); the pair of carry facts holds a repair: skipped
     assert [describe(x.changes) for x in r.found] == ["add carry(Ball1, left) to the initial state"]
-    assert (r.tried, solver.calls, r.cut) == (2, 2, None)
+    assert (r.tried, solver.calls, r.cut) == (3, 3, None)
     assert all(c.purpose == "repair" for c in r.calls)
     assert r.found[0].to_dict()["verified"] is True
 

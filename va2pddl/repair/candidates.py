@@ -10,7 +10,9 @@ a repair until a planner has found a plan with it (search.py). Where they come f
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
   subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses);
 - a static precondition unmet: its static facts added, a variable in them filled with the
-  objects that fit.
+  objects that fit;
+- any cause: initial facts that an object the explanation names lacks where its peers
+  have them (peers.py: a node that is no `place`, a truck that is nowhere).
 Fallbacks, tried only where no main candidate gave a plan: an unmet static fact as an
 effect; an action whose only effect is a missing literal (the virtual action made a
 normal one); a goal atom of the goal subset dropped.
@@ -27,6 +29,7 @@ from ..model import FULL, SEMI, Task
 from ..orchestrate import Run
 from ..virtual import VirtualSet, ground_effect
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
+from .peers import missing_facts
 from .schema import effects, fits, new_action, param_kinds, roles, undoing
 
 Literal = Atom | Not
@@ -72,6 +75,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         sets = [c for k in range(1, MAX_LAYOUT_FACTS + 1) for c in combinations(facts, k)]
         base = out or [()]
         out = out + [b + s for s in sets[:MAX_COMBINATIONS] for b in base][:MAX_COMBINATIONS]
+    lost = missing_facts(task, _cause_objects(run, lits))
+    out += [(c,) for c in _init_changes(list(lost), init, goal)]
     main = list(dict.fromkeys(_ranked(out)))
     rest = _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]
@@ -158,6 +163,17 @@ def _static_effects(task: Task, steps, statics: list[Candidate]) -> list[Candida
         if len(cand) == 1 and _atom(cand[0].literal).pred not in kinds:
             out += [(c,) for c in effects(task, steps, cand[0].literal)]
     return out
+
+
+def _cause_objects(run: Run, lits) -> list[str]:
+    """The objects the explanation names: in its cause first (virtual steps, ring, literals
+    no action makes so, unmet static facts), then in its plan and goal list."""
+    atoms = [_atom(x) for x in lits.values()] + [_atom(x) for x in run.no_action]
+    atoms += [_atom(x) for g in run.ring or () for x in g]
+    atoms += [a for f in run.findings for a in f.unmet]
+    names = [t.name for a in atoms for t in a.args if isinstance(t, Const)]
+    names += sorted(_named(run))
+    return list(dict.fromkeys(names))
 
 
 def _named(run: Run) -> set[str]:

@@ -1,10 +1,12 @@
 """search(...) -> Repairs: the candidates tried in rank order, each verified by a planner.
 
 A candidate becomes a repair only when the stage-0 planner, on the task with the change
-made, returns a plan that UP's validator accepts (engines.solve validates every plan). The
-search stops at `want` repairs, or where a bound stops it: `max_calls` planner calls, or
-`seconds` in all (each call at most `call_seconds`); `cut` then says which bound left
-candidates untried.
+made, returns a plan that UP's validator accepts (engines.solve validates every plan). A
+candidate that holds a repair already found is skipped: each repair is minimal among those
+found. The fallback candidates are tried only when no main one gave a repair, and two of
+the `max_calls` are kept for them. The search stops at `want` repairs, or where a bound
+stops it: `max_calls` planner calls, or `seconds` in all (each call at most
+`call_seconds`); `cut` then says which bound left candidates untried.
 """
 
 from __future__ import annotations
@@ -106,6 +108,9 @@ def search(
     found: list[Repair] = []
     calls: list[Call] = []
     cut = None
+    # calls kept for the fallbacks, should the main candidates give no repair
+    spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
+    skipped = 0  # main candidates passed over to leave the fallbacks their calls
     for i, cand in enumerate(cands):
         if len(found) >= bounds.want or (found and i >= len(main)):
             break
@@ -119,13 +124,18 @@ def search(
                 else f"the repair time of {bounds.seconds:.1f} s ran out (--repair-time, or "
                 "what --timeout left)"
             )
-            cut += f"; {len(cands) - i} candidates untried"
+            cut += f"; {len(cands) - i + skipped} candidates untried"
             break
+        if spare and not found and i < len(main) and len(calls) >= bounds.max_calls - spare:
+            skipped += 1
+            continue
         limit = min(left, bounds.call_seconds)
         repair, call = _verify(task, cand, solver, planner, limit, progress)
         calls.append(call)
         if repair is not None:
             found.append(repair)
+    if cut is None and skipped:
+        cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
     found.sort(key=lambda r: (*rank(r.changes), r.plan_cost))  # stable: then the try order
     return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), searched=True)
 
