@@ -104,6 +104,7 @@ def search(
         return Repairs()
     main, fallbacks = tiers(run, task, vset)
     cands = main + fallbacks
+    progress(f"repairs: {len(main)} candidate changes, {len(fallbacks)} fallbacks")
     start = time.perf_counter()
     found: list[Repair] = []
     calls: list[Call] = []
