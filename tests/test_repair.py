@@ -125,6 +125,27 @@ def test_a_fact_that_the_peers_of_a_named_object_have_is_offered():
     assert _atom("ball", "Ball3") in facts
 
 
+def test_a_new_action_two_missing_literals_both_choose_is_one_change():
+    """Without drop, neither `at` nor `free` is made: undo_pick makes both."""
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB"), _atom("free", "left")])
+    first = candidates(run, task, vset)[0]
+    assert [(c.kind, c.where) for c in first] == [("add_action", "undo_pick")]
+
+
+def test_no_binding_puts_one_variable_where_two_objects_stand():
+    blocks = TEMPLATES / "pddl" / "blocksworld"
+    task = api.load(blocks / "domain_no_stack.pddl", blocks / "problem.pddl")
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("on", "A", "B")])
+    for cand in candidates(run, task, vset):
+        for c in cand:
+            if c.kind == "add_effect":
+                x, y = c.literal.args
+                assert x != y, c.sentence()
+
+
 def test_a_goal_literal_is_never_offered_as_an_initial_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)
@@ -141,12 +162,11 @@ def test_an_effect_is_bound_only_to_parameters_that_can_carry_the_arguments():
     vset = _vset(task)
     run = _lack_run(task, vset, [_atom("at", "crate1", "market")])
     effects = [c for (c,) in (x for x in candidates(run, task, vset) if len(x) == 1)]
-    assert effects
-    bound = [c for c in effects if c.kind == "add_effect" and not c.params]
-    for c in bound:
-        assert all(isinstance(t, Var) for t in c.literal.args)
-    with_new = [c for c in effects if c.kind == "add_effect" and c.params]
-    assert with_new and all(c.requires for c in with_new)
+    on_drive = [c for c in effects if c.kind == "add_effect" and c.where == "drive"]
+    # drive(?v, ?a, ?b) has no parameter a crate can stand in: each effect gets a new one,
+    # kept to the requirement of at's first place, and the place is one of drive's own
+    assert on_drive and all(len(c.params) == 1 and c.requires for c in on_drive)
+    assert {str(c.literal.args[1]) for c in on_drive} <= {"a", "b"}
 
 
 def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit():
@@ -224,6 +244,38 @@ def test_the_search_says_when_its_time_ran_out():
     )
     assert r.found == () and solver.calls == 0
     assert r.cut is not None and "--repair-time" in r.cut
+
+
+class ActionScript:
+    """A solver that answers `solved` only where the problem has an action whose name
+    starts with `prefix`, and `unsolvable` otherwise."""
+
+    def __init__(self, prefix):
+        self.prefix, self.names = prefix, []
+
+    def __call__(self, problem, planner, timeout):
+        self.names.append(sorted(a.name for a in problem.actions))
+        if any(a.name.startswith(self.prefix) for a in problem.actions):
+            return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),))
+        return Outcome("unsolvable", planner.name)
+
+
+def test_two_calls_are_kept_for_the_fallbacks_while_no_repair_is_found():
+    """Only the fallback `make_at` (an action whose only effect is `at`) gives a plan: of 3
+    calls, the one fallback keeps one (two where there are two), the main candidates get
+    the rest, and the report says the main ones were cut short."""
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB")])
+    main, fallbacks = tiers(run, task, vset)
+    assert len(main) > 2 and fallbacks
+    solver = ActionScript("make_at")
+    r = search(run, task, vset, solver, PLANNERS["fast-downward"], Bounds(3, 60))
+    assert len(fallbacks) == 1 and len(solver.names) == 3  # 2 main, then the fallback
+    assert all(not any(n.startswith("make_") for n in names) for names in solver.names[:2])
+    assert [c.kind for c in r.found[0].changes] == ["add_action"]
+    assert r.found[0].changes[0].where == "make_at"
+    assert r.cut is not None and "kept for the fallbacks" in r.cut
 
 
 def test_no_search_for_a_solved_task_or_with_repairs_off():

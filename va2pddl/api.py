@@ -243,7 +243,9 @@ def explain(
 
     def explained(r):
         left = caller.total_left()
-        bounds = repair if left is None else replace(repair, seconds=min(repair.seconds, left))
+        bounds = (
+            repair if left is None else replace(repair, seconds=max(min(repair.seconds, left), 0))
+        )
         found = repair_search(r, user, vset, solver, verifier, bounds, progress)
         return explanation(r, user, vset, found)
 

@@ -1,7 +1,8 @@
 """candidates(run, task, vset) -> the changes that might make the task solvable, best first.
 
-Each candidate is a tuple of Changes that answers every cause of the run at once; none is
-a repair until a planner has found a plan with it (search.py). Where they come from:
+Each candidate is a tuple of Changes, meant to answer every cause of the run at once (the
+facts of peers.py and the fallbacks answer one); none is a repair until a planner has
+found a plan with it (search.py). Where they come from:
 - a lack of action (a full virtual step, or stage 3's `no_action_for`), for each predicate
   and polarity: an action that undoes one making the opposite literal, the literal as an
   effect of an action whose parameters can carry its arguments (then with one new
@@ -84,7 +85,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     rest += [
         (c,) for lit in dict.fromkeys([*lacking, *singles]) for c in new_action(task, lit, made)
     ]
-    rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
+    if len(task.problem.goal) > 1:  # dropping the only goal would leave nothing to reach
+        rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
     return main, [c for c in dict.fromkeys(rest) if c not in main]
 
 
@@ -144,6 +146,9 @@ def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
         free = sorted({v.name for x in f.unmet for v in x.variables()})
         if any(v not in kinds for v in free):
             continue
+        # the unmet atoms' own places say nothing of the kind: no object stands there yet
+        own = {(x.pred, i) for x in f.unmet for i, t in enumerate(x.args) if isinstance(t, Var)}
+        kinds = {v: k - own for v, k in kinds.items()}
         admitted = [[o for o in objects if fits(kinds[v], Const(o), where)] for v in free]
         for values in islice(product(*admitted), MAX_GROUNDINGS):
             binding = dict(zip(free, values, strict=True))
@@ -193,13 +198,19 @@ def _ground(atom: Atom, binding: dict[str, str]) -> Atom:
 
 
 def _combined(groups: list[list[Candidate]]) -> list[Candidate]:
-    """One option of every group, smallest in total first."""
+    """One option of every group, in the groups' own order, at most MAX_COMBINATIONS of
+    them (ranked afterwards). A new action that two groups both choose is one change:
+    undo_pick makes gripper's `at` and `free` at once."""
     combos = []
     for pick in product(*groups):
-        combos.append(tuple(c for option in pick for c in option))
+        changes: dict[tuple, Change] = {}
+        for c in (c for option in pick for c in option):
+            key = (c.kind, c.where) if c.kind == ADD_ACTION else (c.kind, c.where, c.literal)
+            changes.setdefault(key, c)
+        combos.append(tuple(changes.values()))
         if len(combos) >= MAX_COMBINATIONS:
             break
-    return combos
+    return list(dict.fromkeys(combos))
 
 
 def rank(cand: Candidate) -> tuple[int, int]:

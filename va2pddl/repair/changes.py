@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..dsl.syntax import Add, And, Atom, Del, Not, conjuncts
+from ..errors import Va2pddlError
 from ..model import Action, Task
 from ..static_check import show
 
@@ -90,7 +91,7 @@ class Change:
         return {
             "kind": self.kind,
             "where": self.where,
-            "literal": self.shown(),
+            "literal": _compact(self.literal),
             "params": [f"?{p.lstrip('?')}" for p in self.params],
             **(_action_dict(self.action) if self.action is not None else {}),
         }
@@ -102,6 +103,11 @@ def _lit(lit: Atom | Not) -> str:
     return f"not {text}" if isinstance(lit, Not) else text
 
 
+def _compact(lit: Atom | Not) -> str:
+    """A literal as the JSON report writes atoms: `at(?b,?r)`."""
+    return _lit(lit).replace(", ", ",")
+
+
 def _action_dict(a: Action) -> dict:
     """A new action in the JSON report: its parameters, precondition and effects."""
     return {
@@ -109,10 +115,10 @@ def _action_dict(a: Action) -> dict:
             "name": a.name,
             "params": [f"?{p}" for p in a.params],
             "precondition": [
-                _lit(c) for c in conjuncts(a.precondition) if isinstance(c, (Atom, Not))
+                _compact(c) for c in conjuncts(a.precondition) if isinstance(c, (Atom, Not))
             ],
             "effects": [
-                _lit(e.atom if isinstance(e, Add) else Not(e.atom))
+                _compact(e.atom if isinstance(e, Add) else Not(e.atom))
                 for e in a.effects
                 if isinstance(e, (Add, Del))
             ],
@@ -138,6 +144,8 @@ def apply(task: Task, changes: tuple[Change, ...]) -> Task:
             actions[c.where] = c.action
         elif c.kind == ADD_EFFECT:
             a = actions[c.where]
+            if set(c.params) & set(a.params):
+                raise Va2pddlError(f"{c.where} has a parameter {c.params} already")
             lit = c.literal
             effect = Del(lit.atom) if isinstance(lit, Not) else Add(lit)
             pre = a.precondition if not c.requires else And((a.precondition, *c.requires))

@@ -75,6 +75,8 @@ def effects(task: Task, steps, lit: Literal) -> list[Change]:
         if sum(not o for o in options) > 1:
             continue
         for binding in product(*(o or [None] for o in options)):
+            if not _consistent(binding, atom):
+                continue
             change = _effect_change(a, atom, positive, binding, pred)
             if change is None:
                 continue
@@ -87,6 +89,15 @@ def effects(task: Task, steps, lit: Literal) -> list[Change]:
             scored.append((change.size, -min(match, 1), n, change))
     scored.sort(key=lambda t: t[:3])
     return [c for *_k, c in scored]
+
+
+def _consistent(binding, atom: Atom) -> bool:
+    """No variable stands where two different objects do (`on(?x, ?x)` for on(A, B))."""
+    seen: dict[Var, str] = {}
+    for v, obj in zip(binding, atom.args, strict=True):
+        if isinstance(v, Var) and seen.setdefault(v, obj.name) != obj.name:
+            return False
+    return True
 
 
 def _effect_change(a: Action, atom: Atom, positive: bool, binding, pred) -> Change | None:

@@ -59,7 +59,7 @@ class Repair:
     def to_dict(self) -> dict:
         first = self.changes[0].to_dict()
         return {
-            **first,
+            **{k: first[k] for k in ("kind", "where", "literal", "params")},
             "verified": True,
             "plan_length": self.plan_length,
             "plan_cost": self.plan_cost,
@@ -117,7 +117,7 @@ def search(
             break
         if any(set(r.changes) <= set(cand) for r in found):
             continue  # a repair with a part of these changes works already
-        left = bounds.seconds - (time.perf_counter() - start)
+        left = max(bounds.seconds - (time.perf_counter() - start), 0.0)
         if len(calls) >= bounds.max_calls or left <= 0:
             cut = (
                 f"{len(calls)} repair calls made (--repairs)"
@@ -146,8 +146,8 @@ def _verify(
 ) -> tuple[Repair | None, Call]:
     what = describe(cand)
     progress(f"  repair: {what}")
-    fixed = apply(task, cand)
     try:
+        fixed = apply(task, cand)
         problem = to_up(fixed)
     except (Va2pddlError, UPException) as e:  # a change the PDDL cannot carry: no repair
         o = Outcome("error", planner.name, reason=str(e))
@@ -165,4 +165,6 @@ def _verify(
     )
     if o.status != "solved" or o.plan is None:
         return None, call
+    if not o.plan and any(c.kind == "remove_goal" for c in cand):
+        return None, call  # the other goal atoms hold at the start: that says nothing
     return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
