@@ -89,6 +89,7 @@ def as_markdown(e: Explanation) -> str:
     out += [
         f"| {c.stage} | `{c.goal}` | {c.purpose} | {c.planner or '-'} | {c.status} | "
         f"{c.seconds:.2f} |"
-        for c in e.calls
+        for x in (e, *e.alternatives)
+        for c in x.calls
     ]
     return "\n".join(out) + "\n"

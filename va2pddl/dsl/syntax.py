@@ -176,6 +176,11 @@ class Spec:
 TRUE = And(())
 
 
+def atom_of(lit: Atom | Not) -> Atom:
+    """The atom of a literal: `at(b,r)` of both `at(b,r)` and `not at(b,r)`."""
+    return lit.atom if isinstance(lit, Not) else lit
+
+
 def atoms_of(f: Formula) -> tuple[tuple[Atom, bool], ...]:
     """All atoms of a formula with their polarity (True = positive)."""
     if isinstance(f, Atom):

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from itertools import combinations, islice, product
 
-from ..dsl.syntax import Atom, Const, Not, Var
+from ..dsl.syntax import Atom, Const, Not, Var, atom_of
 from ..model import FULL, SEMI, Task
 from ..orchestrate import Run
 from ..virtual import VirtualSet, ground_effect
@@ -81,7 +81,7 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     main = list(dict.fromkeys(_ranked(out)))
     rest = _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]
-    made = {(_atom(x).pred, isinstance(x, Atom)) for x in [*lacking, *singles]}
+    made = {(atom_of(x).pred, isinstance(x, Atom)) for x in [*lacking, *singles]}
     rest += [
         (c,) for lit in dict.fromkeys([*lacking, *singles]) for c in new_action(task, lit, made)
     ]
@@ -99,7 +99,7 @@ def _grouped(lits: list[Literal]) -> list[list[Literal]]:
     """The literals by predicate and polarity, each once, in plan order."""
     groups: dict[tuple[str, bool], list[Literal]] = {}
     for lit in dict.fromkeys(lits):
-        atom = lit.atom if isinstance(lit, Not) else lit
+        atom = atom_of(lit)
         groups.setdefault((atom.pred, isinstance(lit, Atom)), []).append(lit)
     return list(groups.values())
 
@@ -165,7 +165,7 @@ def _static_effects(task: Task, steps, statics: list[Candidate]) -> list[Candida
     kinds = {p.name for p in task.domain.predicates if p.is_type}
     out: list[Candidate] = []
     for cand in statics:
-        if len(cand) == 1 and _atom(cand[0].literal).pred not in kinds:
+        if len(cand) == 1 and atom_of(cand[0].literal).pred not in kinds:
             out += [(c,) for c in effects(task, steps, cand[0].literal)]
     return out
 
@@ -173,8 +173,8 @@ def _static_effects(task: Task, steps, statics: list[Candidate]) -> list[Candida
 def _cause_objects(run: Run, lits) -> list[str]:
     """The objects the explanation names: in its cause first (virtual steps, ring, literals
     no action makes so, unmet static facts), then in its plan and goal list."""
-    atoms = [_atom(x) for x in lits.values()] + [_atom(x) for x in run.no_action]
-    atoms += [_atom(x) for g in run.ring or () for x in g]
+    atoms = [atom_of(x) for x in lits.values()] + [atom_of(x) for x in run.no_action]
+    atoms += [atom_of(x) for g in run.ring or () for x in g]
     atoms += [a for f in run.findings for a in f.unmet]
     names = [t.name for a in atoms for t in a.args if isinstance(t, Const)]
     names += sorted(_named(run))
@@ -184,12 +184,8 @@ def _cause_objects(run: Run, lits) -> list[str]:
 def _named(run: Run) -> set[str]:
     """The objects the run's plan and goal list name."""
     names = {x for s in run.plan or () for x in s.args}
-    names |= {t.name for g in run.goal_list for lit in g for t in _atom(lit).args}
+    names |= {t.name for g in run.goal_list for lit in g for t in atom_of(lit).args}
     return names
-
-
-def _atom(lit: Literal) -> Atom:
-    return lit.atom if isinstance(lit, Not) else lit
 
 
 def _ground(atom: Atom, binding: dict[str, str]) -> Atom:

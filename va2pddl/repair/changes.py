@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from ..dsl.syntax import Add, And, Atom, Del, Not, conjuncts
+from ..dsl.syntax import Add, And, Atom, Del, Not, atom_of, conjuncts
 from ..errors import Va2pddlError
 from ..model import Action, Task
 from ..static_check import show
@@ -98,7 +98,7 @@ class Change:
 
 
 def _lit(lit: Atom | Not) -> str:
-    atom = lit.atom if isinstance(lit, Not) else lit
+    atom = atom_of(lit)
     text = show(atom).replace(",", ", ")
     return f"not {text}" if isinstance(lit, Not) else text
 

@@ -12,7 +12,20 @@ from __future__ import annotations
 from dataclasses import replace
 from itertools import product
 
-from ..dsl.syntax import Add, And, Atom, Const, Del, Not, Or, Var, When, atoms_of, conjuncts
+from ..dsl.syntax import (
+    Add,
+    And,
+    Atom,
+    Const,
+    Del,
+    Not,
+    Or,
+    Var,
+    When,
+    atom_of,
+    atoms_of,
+    conjuncts,
+)
 from ..model import Action, Task, facts_by_predicate
 from .changes import ADD_ACTION, ADD_EFFECT, Change
 
@@ -23,7 +36,7 @@ Role = tuple[str, int]  # a static predicate and an argument position
 def undoing(task: Task, lit: Literal) -> list[Change]:
     """For each action with the literal's opposite as a plain effect, the action that
     undoes it (changes.py, add_action)."""
-    atom = lit.atom if isinstance(lit, Not) else lit
+    atom = atom_of(lit)
     positive = isinstance(lit, Atom)
     taken = {a.name for a in task.domain.actions}
     out = []
@@ -37,9 +50,7 @@ def undoing(task: Task, lit: Literal) -> list[Change]:
             continue
         plain = [e for e in a.effects if isinstance(e, (Add, Del))]
         changed = {e.atom for e in plain}
-        kept: list[Atom | Not] = [
-            c for c in pre if (c.atom if isinstance(c, Not) else c) not in changed
-        ]
+        kept: list[Atom | Not] = [c for c in pre if atom_of(c) not in changed]
         left = [e.atom for e in plain if isinstance(e, Add)]  # the state a leaves
         effects = tuple(Del(e.atom) if isinstance(e, Add) else Add(e.atom) for e in plain)
         wanted = Add if positive else Del
@@ -57,7 +68,7 @@ def effects(task: Task, steps, lit: Literal) -> list[Change]:
     """The literal as an effect of each action that can carry its arguments (by the kinds
     its parameters are kept to), or that can with one new parameter; the actions whose
     steps in the plan bind the arguments the same way first."""
-    atom = lit.atom if isinstance(lit, Not) else lit
+    atom = atom_of(lit)
     positive = isinstance(lit, Atom)
     where = roles(task)
     pred = task.domain.by_name.get(atom.pred)
@@ -134,7 +145,7 @@ def new_action(task: Task, lit: Literal, made: set) -> list[Change]:
     """An action whose only effect is the literal's predicate, its parameters kept to the
     kinds the literal's objects have (the virtual action, made a normal one): once for
     each predicate and polarity."""
-    atom = lit.atom if isinstance(lit, Not) else lit
+    atom = atom_of(lit)
     key = (atom.pred, isinstance(lit, Atom))
     if key not in made:
         return []
@@ -163,9 +174,9 @@ def param_kinds(a: Action, task: Task) -> dict[str, set[Role]]:
     (`handStatus(?g, empty)` with `handStatus(A, B) : hand(A) & ...`: a hand)."""
     kinds: dict[str, set[Role]] = {v: set() for v in a.params}
     for c in conjuncts(a.precondition):
-        atom = c.atom if isinstance(c, Not) else c
-        if not isinstance(atom, Atom) or atom.pred not in task.domain.by_name:
+        if not isinstance(c, (Atom, Not)) or atom_of(c).pred not in task.domain.by_name:
             continue
+        atom = atom_of(c)
         p = task.domain.by_name[atom.pred]
         for i, t in enumerate(atom.args):
             if not isinstance(t, Var) or t.name not in kinds:
