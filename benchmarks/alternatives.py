@@ -2,9 +2,10 @@
 top-k planner (K*, the `kstar-planner` package) on the same compiled task, on each
 unsolvable template.
 
-K* runs on `compile --virtual all` output (every virtual action, those of the goal literals
-off, as stage 2's first call has it) and returns the k cheapest plans; a cause is the set
-of virtual steps of a plan, and two plans with the same set are one cause. `--all` counts
+K* runs on the task with every virtual action, full and semi, none switched off (stages 1
+and 2 in one call) and returns the k cheapest plans; a cause is the set of virtual steps
+of a plan, and two plans with the same set are one cause. Unlike `--all`, such a cause has
+no goal list, ring or static check behind it, and no plan of it is confirmed. `--all` counts
 its report and each alternative, which differ by construction.
 
     pip install kstar-planner   # not a dependency of va2pddl
@@ -22,7 +23,7 @@ from pathlib import Path
 from repairs_templates import TASKS, T
 
 from va2pddl import api
-from va2pddl.model import FULL, SEMI
+from va2pddl.pddl import to_up, write_pddl
 from va2pddl.repair import Bounds
 
 
@@ -40,7 +41,7 @@ def kstar(task, k: int, timeout: float) -> dict:
     vset = api.virtual(task)
     names = {a.name.lower() for a in vset.all}
     with tempfile.TemporaryDirectory() as tmp:
-        api.compile_pddl(task, tmp, "topk", vset, (FULL, SEMI))
+        write_pddl(to_up(task, task.domain.actions + vset.all, name="topk"), tmp)
         start = time.perf_counter()
         result = planners.plan_topk(
             domain_file=Path(tmp) / "domain.pddl",

@@ -48,7 +48,7 @@ def main(folder: Path) -> int:
     for r in mine:
         if r["repairs"] == 0:
             why = r.get("repair_note") or (
-                r["reason"][:80] if r["status"] == "unexplained" else "no search"
+                r["reason"].splitlines()[0][:90] if r["status"] == "unexplained" else "no search"
             )
             lines.append(f"| {r['task']} | {r['flaw']} | {r['status']} | {why} |")
     print("\n".join(lines))
