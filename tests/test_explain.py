@@ -123,8 +123,13 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "notes",
         "calls",
         "text",
+        "repairs",
+        "repair_search",
+        "alternatives",
     }
-    assert [c["stage"] for c in data["calls"]] == [0, 1]
+    stages = [c["stage"] for c in data["calls"] if c["purpose"] != "repair"]
+    assert stages == [0, 1]
+    assert any(c["purpose"] == "repair" for c in data["calls"])
     assert set(data["calls"][0]) == {
         "stage",
         "goal",
