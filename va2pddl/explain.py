@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import asdict, dataclass
 
-from .dsl.syntax import Atom, Not
+from .dsl.syntax import Atom, Not, atom_of
 from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import LIMITS, Call, Goal, Run, Why, show_goal
@@ -76,9 +76,13 @@ class Explanation:
     needed_for: tuple[str | None, ...] = ()  # the step that needs each later subgoal
     goal_subset: tuple[str, ...] | None = None  # the goal atoms that fail together
     no_action: tuple[str, ...] = ()  # stage 3: literals no normal action makes so
-    repairs: tuple[Repair, ...] = ()  # verified by a planner, best first
-    repair_search: Repairs = NO_REPAIRS  # how the repair search went
+    repair_search: Repairs = NO_REPAIRS  # how the repair search went, and what it found
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
+
+    @property
+    def repairs(self) -> tuple[Repair, ...]:
+        """The repairs verified by a planner, best first."""
+        return self.repair_search.found
 
     @property
     def limited(self) -> bool:
@@ -172,7 +176,6 @@ def explanation(
         tuple(None if s is None else str(s) for s in run.needed_for),
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
         tuple(str(g) for g in run.no_action),
-        repairs.found,
         repairs,
     )
 
@@ -244,17 +247,12 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
         )
         for s, times in full:
             lit = ground_effect(vset.by_name[s.action], s.args)
-            truth = "false" if isinstance(lit, Not) else "true"
-            atom = lit.atom if isinstance(lit, Not) else lit
             need = "1 step of the plan needs it" if times == 1 else f"{times} steps need it"
-            lines.append(f"  no action makes {spaced(atom)} {truth} ({need})")
+            lines.append(_no_action(lit, need))
     if run.no_action:
         lines.append("lack of action:")
-        for lit in run.no_action:
-            truth = "false" if isinstance(lit, Not) else "true"
-            atom = lit.atom if isinstance(lit, Not) else lit
-            need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
-            lines.append(f"  no action makes {spaced(atom)} {truth} ({need} needs it)")
+        need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
+        lines += [_no_action(lit, f"{need} needs it") for lit in run.no_action]
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
         if run.findings:
@@ -277,6 +275,12 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
     if run.unknown:
         lines.append("the static check did not finish for: " + ", ".join(map(spaced, run.unknown)))
     return lines
+
+
+def _no_action(lit: Atom | Not, need: str) -> str:
+    """`  no action makes at(truck1, s1) true (the goal needs it)`."""
+    truth = "false" if isinstance(lit, Not) else "true"
+    return f"  no action makes {spaced(atom_of(lit))} {truth} ({need})"
 
 
 def _for(step: Step | None) -> str:

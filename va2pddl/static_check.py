@@ -259,7 +259,7 @@ class _Context:
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             # one atom at a time, through the index: cheap, and no part of the budget
             alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
-            unmet += [_fill(x, theta) for x in (alone or atoms) if _fill(x, theta) not in unmet]
+            unmet += [fill(x, theta) for x in (alone or atoms) if fill(x, theta) not in unmet]
         free = tuple(p for p in a.params if p not in theta)
         return Finding(
             tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by, a.kind != NORMAL, free
@@ -304,7 +304,8 @@ def _unify(t, value: str | None, binding: Binding) -> bool:
     return old == value
 
 
-def _fill(atom: Atom, theta: Binding) -> Atom:
+def fill(atom: Atom, theta: Binding) -> Atom:
+    """The atom with the bound variables replaced by their objects."""
     return Atom(
         atom.pred,
         tuple(
@@ -314,10 +315,10 @@ def _fill(atom: Atom, theta: Binding) -> Atom:
 
 
 def _show(a: Action, theta: Binding) -> str:
-    return show(_fill(Atom(a.name, tuple(Var(p) for p in a.params)), theta))
+    return show(fill(Atom(a.name, tuple(Var(p) for p in a.params)), theta))
 
 
 def _lit(lit: Atom | Not, theta: Binding) -> str:
     atom = lit.atom if isinstance(lit, Not) else lit
-    text = show(_fill(atom, theta))
+    text = show(fill(atom, theta))
     return f"not {text}" if isinstance(lit, Not) else text

@@ -56,6 +56,15 @@ class VirtualSet:
     def by_name(self) -> dict[str, Action]:
         return {a.name: a for a in self.all}
 
+    def literals(self, steps) -> dict:
+        """The virtual steps among `steps` (plan steps: action and args), each once in plan
+        order, with the ground literal each makes so."""
+        return {
+            s: ground_effect(self.by_name[s.action], s.args)
+            for s in steps
+            if s.action in self.by_name
+        }
+
 
 def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ()) -> VirtualSet:
     """Algorithm 1: two virtual actions a dynamic predicate, semi where some action has the

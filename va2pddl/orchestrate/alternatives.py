@@ -12,7 +12,7 @@ from dataclasses import replace
 
 from ..dsl.syntax import Atom, Not
 from ..model import FULL, SEMI
-from ..virtual import VirtualSet, disable, ground_effect
+from ..virtual import VirtualSet, disable
 from .calls import Caller
 from .run import Run
 from .stages import Found, orchestrate
@@ -20,8 +20,7 @@ from .stages import Found, orchestrate
 
 def used_literals(c: Caller, run: Run) -> tuple[Atom | Not, ...]:
     """The literals the run's virtual steps make so, each once, in plan order."""
-    steps = [s for s in run.plan or () if s.action in c.virtual.by_name]
-    return tuple(dict.fromkeys(ground_effect(c.virtual.by_name[s.action], s.args) for s in steps))
+    return tuple(dict.fromkeys(c.virtual.literals(run.plan or ()).values()))
 
 
 def cause_literals(c: Caller, run: Run) -> set[Atom | Not]:

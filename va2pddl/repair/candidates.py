@@ -28,7 +28,8 @@ from itertools import combinations, islice, product
 from ..dsl.syntax import Atom, Const, Not, Var, atom_of
 from ..model import FULL, SEMI, Task
 from ..orchestrate import Run
-from ..virtual import VirtualSet, ground_effect
+from ..static_check import fill
+from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
 from .peers import missing_facts
 from .schema import effects, fits, new_action, param_kinds, roles, undoing
@@ -56,7 +57,7 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     one gave a plan (see the module's docstring)."""
     assert task.problem is not None
     steps = run.plan or ()
-    lits = {s: ground_effect(vset.by_name[s.action], s.args) for s in steps if _kind(vset, s)}
+    lits = vset.literals(steps)
     lacking = [lits[s] for s in steps if _kind(vset, s) == FULL] + list(run.no_action)
     layout = [lits[s] for s in steps if _kind(vset, s) == SEMI]
     for g in (*(run.ring or ()), *([run.reached_alone] if run.reached_alone else ())):
@@ -152,7 +153,7 @@ def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
         admitted = [[o for o in objects if fits(kinds[v], Const(o), where)] for v in free]
         for values in islice(product(*admitted), MAX_GROUNDINGS):
             binding = dict(zip(free, values, strict=True))
-            atoms = [_ground(x, binding) for x in f.unmet]
+            atoms = [fill(x, binding) for x in f.unmet]
             out.append(tuple(Change(ADD_FACT, "init", x) for x in atoms if x not in init))
     singles: list[Candidate] = [(c,) for cand in out for c in cand]
     return [c for c in dict.fromkeys(out + singles) if c]
@@ -186,11 +187,6 @@ def _named(run: Run) -> set[str]:
     names = {x for s in run.plan or () for x in s.args}
     names |= {t.name for g in run.goal_list for lit in g for t in atom_of(lit).args}
     return names
-
-
-def _ground(atom: Atom, binding: dict[str, str]) -> Atom:
-    args = tuple(Const(binding[t.name]) if isinstance(t, Var) else t for t in atom.args)
-    return Atom(atom.pred, args)
 
 
 def _combined(groups: list[list[Candidate]]) -> list[Candidate]:
