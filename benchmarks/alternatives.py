@@ -23,7 +23,8 @@ from pathlib import Path
 from repairs_templates import TASKS, T
 
 from va2pddl import api
-from va2pddl.pddl import to_up, write_pddl
+from va2pddl.pddl.build import to_up
+from va2pddl.pddl.write import write_pddl
 from va2pddl.repair import Bounds
 
 

@@ -23,9 +23,10 @@ from pathlib import Path
 from va2pddl import api
 from va2pddl.bench.score import literals
 from va2pddl.dsl.syntax import Atom, Const
-from va2pddl.engines import PLANNERS, solve
+from va2pddl.engines import PLANNERS
+from va2pddl.engines.solve import solve
 from va2pddl.model import Task
-from va2pddl.pddl import to_up
+from va2pddl.pddl.build import to_up
 from va2pddl.virtual import Target, allow_only
 
 PROVER = "lama+blind"

@@ -19,9 +19,9 @@ from unified_planning.io import PDDLWriter
 from unified_planning.model import Problem
 
 from va2pddl.bench.worlds import corridor
-from va2pddl.dsl import parse, parse_file
+from va2pddl.dsl.parser import parse, parse_file
 from va2pddl.model import build
-from va2pddl.pddl import to_up
+from va2pddl.pddl.build import to_up
 
 ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = ROOT / "templates" / "rooms" / "domain.va"

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from va2pddl.cli import app
-from va2pddl.dsl import parse
+from va2pddl.dsl.parser import parse
 from va2pddl.dsl.syntax import Add, Del, Not, Or, When
 from va2pddl.model import build
 

@@ -7,11 +7,11 @@ import pytest
 from unified_planning.engines import PlanGenerationResultStatus as S
 
 from va2pddl import api
-from va2pddl.engines import AUTO_ORDER, PLANNERS, planner
-from va2pddl.engines.solve import _status
+from va2pddl.engines import AUTO_ORDER, PLANNERS
+from va2pddl.engines.solve import _status, planner
 from va2pddl.errors import PlannerChoiceError
 from va2pddl.model import features
-from va2pddl.pddl import environment, to_up
+from va2pddl.pddl.build import environment, to_up
 
 from .conftest import TEMPLATE_TASKS, load
 
@@ -40,8 +40,8 @@ def test_every_planner_on_every_template(planner_name, template_name):
 
 def test_a_claimed_lack_is_real_lmcut_rejects_genuine_conditional_effects():
     """Called anyway, fast-downward-opt stops on the greet template (FD exit code 34)."""
-    from va2pddl.engines import solve
-    from va2pddl.pddl import to_up
+    from va2pddl.engines.solve import solve
+    from va2pddl.pddl.build import to_up
 
     outcome = solve(to_up(load("greet")), PLANNERS["fast-downward-opt"])
     assert outcome.status == "error" and "does not support" in outcome.reason
@@ -139,7 +139,7 @@ def test_the_translator_options_of_the_registry_reach_fast_downward():
     their ties and so their explanations."""
     from va2pddl.engines import PLANNERS
     from va2pddl.engines.registry import SKIP_REORDERING
-    from va2pddl.pddl import environment
+    from va2pddl.pddl.build import environment
 
     for name in ("fast-downward",):
         p = PLANNERS[name]

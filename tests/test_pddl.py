@@ -12,10 +12,12 @@ import pytest
 from unified_planning.io import PDDLReader
 
 from va2pddl import api
-from va2pddl.dsl import parse, parse_file
-from va2pddl.engines import PLANNERS, solve
+from va2pddl.dsl.parser import parse, parse_file
+from va2pddl.engines import PLANNERS
+from va2pddl.engines.solve import solve
 from va2pddl.model import build
-from va2pddl.pddl import environment, pddl_texts, to_up
+from va2pddl.pddl.build import environment, to_up
+from va2pddl.pddl.write import pddl_texts
 
 from .conftest import TEMPLATE_TASKS, load, template
 

@@ -10,7 +10,7 @@ from importlib.resources import files
 
 from va2pddl import api
 from va2pddl.cli import app
-from va2pddl.dsl import parse
+from va2pddl.dsl.parser import parse
 from va2pddl.model import build
 
 from .conftest import ROOT

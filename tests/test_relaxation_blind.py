@@ -11,7 +11,8 @@ import pytest
 
 from va2pddl import api
 from va2pddl.dsl.syntax import Atom, Const
-from va2pddl.engines import PLANNERS, Outcome, Step, solve
+from va2pddl.engines import PLANNERS, Outcome, Step
+from va2pddl.engines.solve import solve
 from va2pddl.orchestrate import Caller
 from va2pddl.orchestrate.checks import without_full
 from va2pddl.reach import relaxed_reachable

@@ -8,7 +8,7 @@ import pytest
 
 from va2pddl import api
 from va2pddl.cli import app
-from va2pddl.dsl import parse
+from va2pddl.dsl.parser import parse
 from va2pddl.errors import Va2pddlError
 from va2pddl.model import FULL, SEMI, build
 from va2pddl.virtual import default_max_steps, virtual_actions

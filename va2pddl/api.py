@@ -6,85 +6,25 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from .dsl import parse_file
-from .engines import DEFAULT_PLANNER, PLANNERS, Outcome, planner, solve
+from .defaults import DEFAULT_MODE, FAST_PLANNER, MODES, SATISFICING
+from .engines import DEFAULT_PLANNER, PLANNERS, Outcome
 from .engines.plan_file import read_plan
-from .errors import Va2pddlError, read_source
+from .engines.solve import planner, solve
+from .errors import Va2pddlError
 from .explain import Explanation, explanation
 from .ground_kinds import ground_kinds as split_kinds
-from .model import SEMI, Task, build, features
+from .model import Task, features
 from .orchestrate import MAX_CHECKS, Caller, Solver, confirm, orchestrate, plan_verdict
 from .orchestrate import alternatives as find_alternatives
-from .pddl import to_up, write_pddl
-from .pddl.read import is_pddl, read_pddl
+from .pddl.build import to_up
+from .pddl.write import write_pddl
 from .repair import DEFAULT_BOUNDS as REPAIR_BOUNDS
 from .repair import Bounds
 from .repair import search as repair_search
-from .virtual import VirtualSet, default_max_steps, disable, split_virtual, virtual_actions
 
-#: how `explain` runs the stages (see explain's docstring)
-MODES = ("fast", "naive")
-DEFAULT_MODE = "fast"
-#: the planners of the fast mode: stage 0, and the stages with virtual actions under `auto`
-SATISFICING = "lama+blind"
-FAST_PLANNER = "fd-greedy"
-
-
-def load(domain: str | Path, problem: str | Path | None = None) -> Task:
-    """Read a domain, and optionally a problem in a second file: DSL or PDDL, told apart by
-    their text (a PDDL file starts with `(`)."""
-    pddl = is_pddl(read_source(domain))
-    if problem is not None and is_pddl(read_source(problem)) != pddl:
-        kind, other = ("PDDL", "DSL") if pddl else ("DSL", "PDDL")
-        raise Va2pddlError(
-            f"{problem}: the domain is {kind} but this file is {other}; give both in one language"
-        )
-    if pddl:
-        return read_pddl(domain, problem)
-    spec = parse_file(domain)
-    if problem is not None:
-        spec = spec.merge(parse_file(problem))
-    return build(spec)
-
-
-def warnings(task: Task) -> list[str]:
-    """What the user should know about a task read from PDDL: requirements left open."""
-    return [
-        f"warning: no type or unary static precondition narrows {', '.join(p.universal)} of "
-        f"{p.name}; its virtual actions range over every object"
-        for p in task.domain.dynamic
-        if p.universal
-    ]
-
-
-def task_name(domain: str | Path, problem: str | Path | None = None) -> str:
-    """A PDDL name for the task: the file's folder and stem (`rooms_case1`)."""
-    path = Path(problem if problem is not None else domain).resolve()
-    return f"{path.parent.name}_{path.stem}"
-
-
-def compile_pddl(
-    task: Task,
-    out_dir: str | Path,
-    name: str = "task",
-    vset: VirtualSet | None = None,
-    kinds: tuple[str, ...] = (),
-) -> list[Path]:
-    """Write the task as PDDL with action costs: domain.pddl, and problem.pddl if any,
-    with the virtual actions of `vset` of the given kinds added.
-
-    With the semi ones, the file is the first call of stage 2 (Sec. 5.1, step 2): the
-    virtual actions whose effect is a goal literal are switched off, as the goal-list loop
-    does, or a planner would reach the goal by a virtual step and say nothing.
-    """
-    extra = tuple(a for a in vset.all if a.kind in kinds) if vset is not None else ()
-    if SEMI in kinds and task.problem is not None:
-        task, extra = disable(task, extra, task.problem.goal)
-    return write_pddl(
-        to_up(task, task.domain.actions + extra, name=name),
-        out_dir,
-        with_problem=task.problem is not None,
-    )
+# the verbs that do not plan, here too: api is the library's one entry point
+from .tasks import compile_pddl, load, task_name, virtual, warnings
+from .virtual import VirtualSet, split_virtual
 
 
 def write_repair(e: Explanation, out_dir: str | Path, name: str = "task") -> list[Path]:
@@ -116,14 +56,6 @@ def plan(
     if outcome.plan is not None:
         cost = task.plan_cost(outcome.plan)
     return PlanResult(outcome, cost)
-
-
-def virtual(
-    task: Task, max_steps: int | None = None, no_virtual: tuple[str, ...] = ()
-) -> VirtualSet:
-    """The virtual actions of the task's domain (Algorithm 1) with the paper's costs."""
-    n = max_steps if max_steps is not None else default_max_steps(len(task.objects))
-    return virtual_actions(task.domain, n, no_virtual)
 
 
 def explain_plan(
@@ -253,3 +185,21 @@ def explain(
     if others:
         main = replace(main, alternatives=tuple(explained(r) for r in others))
     return main
+
+
+__all__ = [
+    "MODES",
+    "DEFAULT_MODE",
+    "SATISFICING",
+    "FAST_PLANNER",
+    "load",
+    "warnings",
+    "task_name",
+    "compile_pddl",
+    "virtual",
+    "write_repair",
+    "plan",
+    "explain_plan",
+    "explain",
+    "PlanResult",
+]

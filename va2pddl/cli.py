@@ -8,7 +8,7 @@ import signal
 import sys
 from enum import Enum
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
@@ -16,25 +16,31 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
-from . import api, report
-from .engines import (
-    AUTO_ORDER,
-    DEFAULT_PLANNER,
-    FEATURES,
-    PLANNERS,
-    engines_of,
-    oneshot_names,
+from .defaults import (
+    FAST_PLANNER,
+    MAX_CHECKS,
+    MAX_REPAIR_CALLS,
+    REPAIR_CALL_SECONDS,
+    REPAIR_SECONDS,
+    SATISFICING,
 )
-from .engines import planner as resolve_planner
+from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, engines_of
+from .engines.registry import installed
 from .errors import ExitCode, Va2pddlError
-from .explain import Explanation
 from .model import FULL, SEMI, features
-from .orchestrate import MAX_CHECKS
-from .pddl.write import write_atomically
-from .repair import MAX_REPAIR_CALLS, REPAIR_CALL_SECONDS, REPAIR_SECONDS, Bounds
+from .pddl.files import write_atomically
+
+if TYPE_CHECKING:
+    from .explain import Explanation
+
+# The commands import what they use when they run: `api` (and with it UP's engines, seconds
+# of start-up) only where they plan, so that `--help`, `compile`, `virtual` and `engines`
+# start at once (benchmarks/startup.py).
 
 app = typer.Typer(
     add_completion=False,
+    # plain help: typer's rich help imports rich's Markdown and Syntax, 0.18 s of start-up
+    rich_markup_mode=None,
     no_args_is_help=True,
     help="Explain why a classical planner finds no plan, with virtual actions (Cui & Chen).",
 )
@@ -116,8 +122,10 @@ MaxStepsOpt = Annotated[
 
 def _load(domain: Path, problem: Path | None):
     """Read the task, and print what was inferred with too little to go on."""
-    task = api.load(domain, problem)
-    for w in api.warnings(task):
+    from . import tasks
+
+    task = tasks.load(domain, problem)
+    for w in tasks.warnings(task):
         err.print(escape(w))
     return task
 
@@ -145,11 +153,13 @@ def compile_cmd(
     max_steps: MaxStepsOpt = None,
 ) -> None:
     """Write the task as PDDL with action costs: OUTPUT/domain.pddl and OUTPUT/problem.pddl."""
+    from . import tasks
+
     try:
         task = _load(domain, problem)
-        name = api.task_name(domain, problem)
-        vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
-        written = api.compile_pddl(task, output, name, vset, _KINDS[virtual.value])
+        name = tasks.task_name(domain, problem)
+        vset = tasks.virtual(task, max_steps, tuple(no_virtual or ()))
+        written = tasks.compile_pddl(task, output, name, vset, _KINDS[virtual.value])
     except Va2pddlError as e:
         _fail(e)
     for path in written:
@@ -165,6 +175,8 @@ def plan_cmd(
     fmt: FormatOpt = Format.text,
 ) -> None:
     """Solve the task with one planner call and print the plan in the DSL's names."""
+    from . import api
+
     try:
         task = _load(domain, problem)
         result = api.plan(task, planner, timeout, api.task_name(domain, problem))
@@ -205,9 +217,11 @@ def virtual_cmd(
     fmt: FormatOpt = Format.text,
 ) -> None:
     """Print the virtual actions of the domain (Algorithm 1; the paper's Tables 4 and 5)."""
+    from . import tasks
+
     try:
         task = _load(domain, problem)
-        vset = api.virtual(task, max_steps, tuple(no_virtual or ()))
+        vset = tasks.virtual(task, max_steps, tuple(no_virtual or ()))
     except Va2pddlError as e:
         _fail(e)
     rows = [
@@ -357,6 +371,9 @@ def explain_cmd(
 ) -> None:
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
     which changes, each checked by a planner, would make a plan exist."""
+    from . import api
+    from .repair import Bounds
+
     try:
         if repair_out is not None and repair_out.exists() and not repair_out.is_dir():
             raise Va2pddlError(f"{repair_out}: exists and is not a directory")
@@ -391,6 +408,8 @@ def explain_cmd(
 
 def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
     """Print or write the report, then exit: 0 when explained (or solved)."""
+    from . import report
+
     if fmt is ReportFormat.json:
         text = report.as_json(e)
     elif fmt is ReportFormat.markdown:
@@ -442,6 +461,8 @@ def explain_plan_cmd(
     --no-virtual and --max-steps as to `compile`. Without --confirm, the report says what
     the plan alone shows: a candidate verdict.
     """
+    from . import api
+
     try:
         task = _load(domain, problem)
         e = api.explain_plan(
@@ -459,7 +480,18 @@ def explain_plan_cmd(
 
 
 @app.command("engines")
-def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  # type: ignore[assignment]
+def engines_cmd(
+    domain: DomainArg = None,  # type: ignore[assignment]
+    problem: ProblemArg = None,
+    up: Annotated[
+        bool,
+        typer.Option(
+            "--up",
+            help="Also list the other installed UP OneshotPlanners, with the capabilities "
+            "each claims (imports UP's engines: seconds).",
+        ),
+    ] = False,
+) -> None:
     """List the planners, what each supports, and whether each fits the given task."""
     try:
         needed = None
@@ -468,18 +500,22 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
             needed = features(task.domain.actions, task.problem.goal if task.problem else ())
     except Va2pddlError as e:
         _fail(e)
-    installed = set(oneshot_names())
     java = shutil.which("java") is not None
     table = Table(title="planners (yes = verified by va2pddl's tests, unless marked)")
     for col in ("name", "usable", "optimal", *_SHORT.values()):
         table.add_column(col, no_wrap=True)
     if needed is not None:
         table.add_column("fits the task", no_wrap=True)
-    others = sorted(installed - {p.engine for p in PLANNERS.values()})
-    entries = list(PLANNERS.values()) + [resolve_planner(n) for n in others]
+    entries = list(PLANNERS.values())
+    if up:
+        from .engines.solve import oneshot_names
+        from .engines.solve import planner as resolve_planner
+
+        others = sorted(set(oneshot_names()) - {p.engine for p in PLANNERS.values()})
+        entries += [resolve_planner(n) for n in others]
     for p in entries:
         engines = engines_of(p)
-        here = all(e in installed for e in engines)
+        here = p.name not in PLANNERS or installed(p)  # the others: UP found them
         usable = here and (java or not any("enhsp" in e for e in engines))
         why = "yes" if usable else ("no: java not found" if here else "no: not installed")
         marks = [
@@ -499,12 +535,14 @@ def engines_cmd(domain: DomainArg = None, problem: ProblemArg = None) -> None:  
     out.print(
         f"  auto (the default): for `plan` and `explain --mode naive`, the first of "
         f"{', '.join(AUTO_ORDER)} that fits the task, at every stage; for `explain` "
-        f"(--mode fast), {api.SATISFICING} at stage 0 and {api.FAST_PLANNER} after it"
+        f"(--mode fast), {SATISFICING} at stage 0 and {FAST_PLANNER} after it"
     )
     out.print(
         "  a planner that ignores costs may plan stage 0 only: explain refuses it at the "
         "stages with virtual actions"
     )
+    if not up:
+        out.print("  any other installed UP OneshotPlanner may be named too: `engines --up`")
     if needed is not None:
         shown = ", ".join(_SHORT[f] for f in FEATURES if f in needed)
         out.print(f"the task needs: {shown}")

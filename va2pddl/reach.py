@@ -28,7 +28,7 @@ from unified_planning.io import PDDLWriter
 from .dsl.syntax import Atom, Const
 from .engines.up_inside import kill_group
 from .model import Task
-from .pddl import to_up
+from .pddl.build import to_up
 
 _ATOM = re.compile(r"^Atom ([^(]+)\((.*)\)$")
 

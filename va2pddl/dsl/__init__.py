@@ -1,5 +1,2 @@
-"""The DSL: grammar, parser and syntax tree with source spans."""
-
-from .parser import parse, parse_file, read_source
-
-__all__ = ["parse", "parse_file", "read_source"]
+"""The DSL: grammar and parser (parser.py, with lark) and the syntax tree with source spans
+(syntax.py). Nothing is imported here, so that the syntax tree comes without lark."""

@@ -59,7 +59,9 @@ _READABLE = {
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     grammar = files("va2pddl.dsl").joinpath("grammar.lark").read_text(encoding="utf-8")
-    return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True)
+    # cache=True: lark keeps the built LALR tables in the temporary directory, keyed by the
+    # grammar, the options and lark's version; building them costs 0.1 s of every start
+    return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True, cache=True)
 
 
 def parse(text: str, source: str = "<string>") -> Spec:

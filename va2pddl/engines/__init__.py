@@ -1,7 +1,10 @@
-"""Planners: the registry and one call to a UP OneshotPlanner."""
+"""Planners: the registry (registry.py) and one call to a UP OneshotPlanner (solve.py).
 
-from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
-from .solve import Outcome, Step, engines_of, oneshot_names, planner, solve
+Only the registry and the outcome types are imported here: solve.py imports UP's engines,
+which cost seconds, so commands that do not plan never import it."""
+
+from .outcome import Outcome, Step
+from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of
 
 __all__ = [
     "AUTO_ORDER",
@@ -12,7 +15,4 @@ __all__ = [
     "Outcome",
     "Step",
     "engines_of",
-    "oneshot_names",
-    "planner",
-    "solve",
 ]

@@ -21,7 +21,7 @@ from unified_planning.model import Problem as UPProblem
 from unified_planning.plans import ActionInstance, SequentialPlan
 
 from ..errors import Source, Span, Va2pddlError, read_source
-from ..pddl import environment
+from ..pddl.build import environment
 from .solve import Step
 
 _STEP = re.compile(r"\(([^()]*)\)")

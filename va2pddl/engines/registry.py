@@ -8,6 +8,7 @@ UP's fast-downward-opt claims conditional effects, but its lmcut heuristic rejec
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass
 
 #: what a task may need, as named by model.features()
@@ -147,3 +148,28 @@ PLANNERS: dict[str, Planner] = {
 #: `auto` takes the first of these that supports everything the task needs
 AUTO_ORDER = ("fast-downward-opt", "fd-hmax", "enhsp-opt")
 DEFAULT_PLANNER = "auto"
+
+
+def engines_of(p: Planner) -> list[str]:
+    """The UP engines a planner runs: its own, or those of a portfolio's members."""
+    return [PLANNERS[m].engine for m in p.members] if p.members else [p.engine]
+
+
+#: the Python package of each UP engine the registry uses, as UP's engine factory names them
+ENGINE_PACKAGES = {
+    "fast-downward": "up_fast_downward",
+    "fast-downward-opt": "up_fast_downward",
+    "enhsp": "up_enhsp",
+    "enhsp-opt": "up_enhsp",
+    "symk-opt": "up_symk",
+}
+
+
+def installed(p: Planner) -> bool:
+    """Whether the packages of the planner's UP engines are installed: found without
+    importing them (UP's engine factory costs seconds of start-up); tests check that this
+    agrees with the factory."""
+    return all(
+        e in ENGINE_PACKAGES and importlib.util.find_spec(ENGINE_PACKAGES[e]) is not None
+        for e in engines_of(p)
+    )

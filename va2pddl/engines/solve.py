@@ -7,15 +7,16 @@ import re
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
 from unified_planning.model import Problem
 
 from ..errors import PlannerChoiceError
-from ..pddl import SparseProblem, environment
+from ..pddl.build import SparseProblem, environment
 from . import up_inside
-from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner
+from .outcome import Outcome, Step
+from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of
 
 _UP_KIND = {
     "action_costs": "has_actions_cost",
@@ -24,30 +25,6 @@ _UP_KIND = {
     "conditional_effects": "has_conditional_effects",
     "forall_effects": "has_forall_effects",
 }
-
-
-@dataclass(frozen=True)
-class Step:
-    """One plan step with the DSL's names, in their own case."""
-
-    action: str
-    args: tuple[str, ...]
-
-    def __str__(self) -> str:
-        return f"{self.action}({', '.join(self.args)})"
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """What one planner call gave: status is solved, unsolvable, unknown, timeout or error."""
-
-    status: str
-    planner: str
-    plan: tuple[Step, ...] | None = None
-    optimal: bool = False
-    seconds: float = 0.0
-    reason: str = ""
-    in_planner: float = 0.0  # inside the planner's processes
 
 
 def oneshot_names() -> list[str]:
@@ -88,11 +65,6 @@ def planner(name: str, needed: frozenset[str] = frozenset()) -> Planner:
             f"try --planner {DEFAULT_PLANNER}"
         )
     return p
-
-
-def engines_of(p: Planner) -> list[str]:
-    """The UP engines a planner runs: its own, or those of a portfolio's members."""
-    return [PLANNERS[m].engine for m in p.members] if p.members else [p.engine]
 
 
 def _from_up(name: str) -> Planner:

@@ -12,10 +12,11 @@ from dataclasses import dataclass, field, replace
 
 from unified_planning.model import Problem as UPProblem
 
+from ..defaults import MAX_CHECKS
 from ..engines import PLANNERS, Outcome, Planner
 from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
-from ..pddl import to_up
+from ..pddl.build import to_up
 from ..reach import relaxed_reachable
 from ..virtual import Ground, VirtualSet, allow_only, disable
 from .run import Call, Goal, show_goal
@@ -24,10 +25,6 @@ Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
 
 #: the goal recorded for the relaxed-reachability run of `prune` (no planner call)
 REACHABILITY = "(relaxed reachability)"
-
-#: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
-#: the full virtual actions) when --max-checks is not given
-MAX_CHECKS = 12
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,4 @@
-"""PDDL with action costs: the UP problem and its text."""
+"""PDDL with action costs: the UP problem (build.py) and its text (write.py, or text.py
+without UP for the commands that must start at once), and reading PDDL (read.py).
 
-from .build import SparseProblem, environment, to_up
-from .write import pddl_texts, write_pddl
-
-__all__ = ["to_up", "SparseProblem", "environment", "pddl_texts", "write_pddl"]
+Nothing is imported here: UP's modules cost a third of a second and more to import."""

@@ -74,12 +74,6 @@ _TOKEN = re.compile(r";[^\n]*|[?:]?[A-Za-z][^\s();]*")
 _TITLES = ("domain", "problem", ":domain")
 
 
-def is_pddl(src: Source) -> bool:
-    """A PDDL file starts with `(` once comments and blanks are skipped; a DSL file never does."""
-    text = re.sub(r";[^\n]*", "", src.text).lstrip()
-    return text.startswith("(")
-
-
 @dataclass
 class _Names:
     """The spelling and first position of each name in the files (UP lower-cases them)."""

@@ -17,21 +17,15 @@ from dataclasses import dataclass, field
 
 from unified_planning.exceptions import UPException
 
+from ..defaults import MAX_REPAIR_CALLS, REPAIR_CALL_SECONDS, REPAIR_SECONDS, WANTED
 from ..engines import Outcome, Planner
 from ..errors import Va2pddlError
 from ..model import Task
 from ..orchestrate import Call, Run, Solver
-from ..pddl import to_up
+from ..pddl.build import to_up
 from ..virtual import VirtualSet
 from .candidates import Candidate, rank, tiers
 from .changes import Change, apply, describe
-
-#: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
-#: repairs are wanted
-MAX_REPAIR_CALLS = 8
-REPAIR_SECONDS = 60.0
-REPAIR_CALL_SECONDS = 10.0
-WANTED = 3
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,93 @@
+"""Start-up of the CLI (issue 12): wall time of each command, the median of --runs runs, for
+one or more source trees side by side in one run.
+
+    python3 benchmarks/startup.py --tree after=. --tree before=/tmp/wt_before \
+        --out benchmarks/startup/results.json
+
+Each tree runs as `python -m va2pddl.cli` with PYTHONPATH set to it, so that two commits
+compare under the same interpreter and packages. `explain` of the paper's Case 1 is timed
+too: it imports UP's engines and makes its planner calls, so its figure is start-up plus work.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from importlib.metadata import version
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+ROOMS = ROOT / "templates" / "rooms"
+
+
+def commands(out: Path) -> dict[str, list[str]]:
+    d, c1, c2 = str(ROOMS / "domain.va"), str(ROOMS / "case1.va"), str(ROOMS / "case2.va")
+    return {
+        "--help": ["--help"],
+        "compile": ["compile", d, c2, "-o", str(out / "c")],
+        "compile --virtual all": ["compile", d, c2, "--virtual", "all", "-o", str(out / "v")],
+        "virtual": ["virtual", d, c1],
+        "engines": ["engines"],
+        "explain case1": ["explain", d, c1, "--format", "json"],
+    }
+
+
+def timed(tree: Path, args: list[str]) -> float:
+    env = dict(os.environ, PYTHONPATH=str(tree.resolve()))
+    start = time.perf_counter()
+    r = subprocess.run(
+        [sys.executable, "-m", "va2pddl.cli", *args],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    seconds = time.perf_counter() - start
+    if r.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed ({r.returncode}): {r.stderr[-500:]}")
+    return seconds
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--tree", action="append", default=[], help="NAME=PATH (repeatable)")
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "startup" / "results.json")
+    a = ap.parse_args()
+    trees = dict(t.split("=", 1) for t in a.tree) or {"this": str(ROOT)}
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, args in commands(Path(tmp)).items():
+            for tree, path in trees.items():
+                # interleaved runs, so that a load change hits every tree alike
+                times = [timed(Path(path), args) for _ in range(a.runs)]
+                row = {
+                    "command": name,
+                    "tree": tree,
+                    "median_s": round(statistics.median(times), 3),
+                    "min_s": round(min(times), 3),
+                    "max_s": round(max(times), 3),
+                }
+                rows.append(row)
+                print(f"{name:24} {tree:8} median {row['median_s']:.3f} s", flush=True)
+    result = {
+        "command": " ".join(sys.argv),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}",
+        "python": platform.python_version(),
+        "typer": version("typer"),
+        "runs": a.runs,
+        "rows": rows,
+    }
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    a.out.write_text(json.dumps(result, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,69 @@
+"""The commands that do not plan import neither UP's engines nor, on a DSL task, UP at all
+(their start-up is measured by benchmarks/startup.py, not here)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+ROOMS = ROOT / "templates" / "rooms"
+
+PROBE = """
+import sys
+from va2pddl.cli import main
+sys.argv = ["va2pddl", *sys.argv[1:]]
+try:
+    main()
+except SystemExit as e:
+    code = e.code
+heavy = sorted(m for m in sys.modules if m.split(".")[0] in ("unified_planning", "networkx",
+    "ConfigSpace", "scipy", "pydantic"))
+print("HEAVY:" + ",".join(heavy), file=sys.stderr)
+"""
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--help"],
+        ["compile", str(ROOMS / "domain.va"), str(ROOMS / "case2.va"), "-o", "{out}"],
+        [
+            "compile",
+            str(ROOMS / "domain.va"),
+            str(ROOMS / "case2.va"),
+            "--virtual",
+            "all",
+            "-o",
+            "{out}",
+        ],
+        ["virtual", str(ROOMS / "domain.va"), str(ROOMS / "case1.va")],
+        ["engines"],
+    ],
+    ids=["help", "compile", "compile-virtual", "virtual", "engines"],
+)
+def test_a_command_that_does_not_plan_imports_no_up(args, tmp_path):
+    args = [a.replace("{out}", str(tmp_path / "out")) for a in args]
+    r = subprocess.run(
+        [sys.executable, "-c", PROBE, *args], capture_output=True, text=True, timeout=60
+    )
+    assert r.returncode == 0, r.stderr
+    heavy = r.stderr.rsplit("HEAVY:", 1)[1].strip()
+    assert heavy == "", f"imported: {heavy}"
+    if args[0] == "compile":
+        assert (tmp_path / "out" / "domain.pddl").read_text().startswith("(define (domain")
+
+
+def test_explain_still_imports_up_and_plans(tmp_path):
+    """The probe can fail: a command that plans does import UP."""
+    r = subprocess.run(
+        [sys.executable, "-c", PROBE, "plan", str(ROOMS / "domain.va"), str(ROOMS / "solvable.va")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    assert "unified_planning" in r.stderr.rsplit("HEAVY:", 1)[1]

@@ -1,0 +1,20 @@
+"""The default bounds and modes of a run, for the library and the command line alike (kept
+apart from the modules that plan, so that the CLI can read them without importing UP)."""
+
+#: how `explain` runs the stages (see api.explain's docstring)
+MODES = ("fast", "naive")
+DEFAULT_MODE = "fast"
+#: the planners of the fast mode: stage 0, and the stages with virtual actions under `auto`
+SATISFICING = "lama+blind"
+FAST_PLANNER = "fd-greedy"
+
+#: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
+#: the full virtual actions) when --max-checks is not given
+MAX_CHECKS = 12
+
+#: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
+#: repairs are wanted
+MAX_REPAIR_CALLS = 8
+REPAIR_SECONDS = 60.0
+REPAIR_CALL_SECONDS = 10.0
+WANTED = 3
