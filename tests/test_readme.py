@@ -29,8 +29,9 @@ def test_the_install_command_runs_compile_and_plan(tmp_path, runner, monkeypatch
     (command,) = re.findall(r"```sh\n(bash scripts/install.sh .*?)\n```", README)
     parts = [shlex.split(p) for p in command.split("&&")]
     assert parts[0] == ["bash", "scripts/install.sh"]
+    assert parts[1] == [".", ".venv/bin/activate"]
     monkeypatch.chdir(ROOT)
-    for argv in parts[1:]:
+    for argv in parts[2:]:
         assert argv[0] == "va2pddl"
         args = [str(tmp_path / "out") if a == "out" else a for a in argv[1:]]
         result = runner.invoke(app, args)
@@ -39,7 +40,7 @@ def test_the_install_command_runs_compile_and_plan(tmp_path, runner, monkeypatch
 
 
 def test_the_test_command_is_what_ci_runs():
-    (command,) = re.findall(r"```sh\n(python3 -m pytest[^\n]*)\n```", README)
+    (command,) = re.findall(r"```sh\n(\.venv/bin/python -m pytest[^\n]*)\n```", README)
     ci = (ROOT / ".ci" / "run").read_text()
     assert ci.strip().splitlines()[-1] == command
 

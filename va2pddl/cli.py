@@ -24,11 +24,12 @@ from .defaults import (
     REPAIR_SECONDS,
     SATISFICING,
 )
-from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, engines_of
-from .engines.registry import installed
+from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS
+from .engines.registry import describe
 from .errors import ExitCode, Va2pddlError
 from .model import FULL, SEMI, features
 from .pddl.files import write_atomically
+from .service.limits import Limits
 
 if TYPE_CHECKING:
     from .explain import Explanation
@@ -514,15 +515,8 @@ def engines_cmd(
         others = sorted(set(oneshot_names()) - {p.engine for p in PLANNERS.values()})
         entries += [resolve_planner(n) for n in others]
     for p in entries:
-        engines = engines_of(p)
-        here = p.name not in PLANNERS or installed(p)  # the others: UP found them
-        usable = here and (java or not any("enhsp" in e for e in engines))
-        why = "yes" if usable else ("no: java not found" if here else "no: not installed")
-        marks = [
-            ("ignores" if f == "action_costs" else "no") if f not in p.supports else "yes"
-            for f in FEATURES
-        ]
-        row = [p.name, why, "yes" if p.optimal else "no", *marks]
+        d = describe(p, java, found_by_up=p.name not in PLANNERS)
+        row = [p.name, d["usable"], "yes" if p.optimal else "no", *d["supports"].values()]
         if needed is not None:
             lacks = p.lacks(needed)
             row.append("yes" if not lacks else "no: lacks " + ", ".join(_SHORT[f] for f in lacks))
@@ -546,6 +540,75 @@ def engines_cmd(
     if needed is not None:
         shown = ", ".join(_SHORT[f] for f in FEATURES if f in needed)
         out.print(f"the task needs: {shown}")
+
+
+_SERVE = Limits()
+
+
+@app.command("serve")
+def serve_cmd(
+    host: Annotated[str, typer.Option("--host", help="Address to listen on.")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", min=0, max=65535, help="Port.")] = 8000,
+    slots: Annotated[
+        int | None,
+        typer.Option("--slots", min=1, help="Requests run at once; default: the cores."),
+    ] = None,
+    time_limit: Annotated[
+        float, typer.Option("--time-limit", min=1.0, help="Seconds a request may take.")
+    ] = _SERVE.seconds,
+    max_bytes: Annotated[
+        int, typer.Option("--max-bytes", min=1000, help="Bytes a request may have (413).")
+    ] = _SERVE.max_bytes,
+    max_queue: Annotated[
+        int, typer.Option("--max-queue", min=0, help="Requests that may wait (503 beyond).")
+    ] = _SERVE.max_queue,
+    keep: Annotated[
+        float, typer.Option("--keep", min=1.0, help="Seconds a finished job is kept.")
+    ] = _SERVE.keep_seconds,
+) -> None:
+    """Serve /solve (the planning service of the VS Code PDDL extension), /explain and
+    /jobs/{id}, /health and /planners over HTTP; each request in a worker of its own."""
+    import socket
+
+    import uvicorn
+
+    from .service.app import build_app
+
+    limits = Limits(slots or _SERVE.slots, time_limit, max_bytes, max_queue, keep)
+    listener = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
+    listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        listener.bind((host, port))
+    except OSError as e:
+        listener.close()
+        _fail(Va2pddlError(f"{host}:{port}: cannot listen: {e.strerror}"))
+    err.print(
+        f"va2pddl serve on http://{host}:{listener.getsockname()[1]} ({limits.slots} at once, "
+        f"{limits.seconds:.0f} s a request); Ctrl-C stops it and its planners"
+    )
+    config = uvicorn.Config(build_app(limits), log_level="warning", timeout_graceful_shutdown=3)
+    # uvicorn shuts down (its workers and their planners stopped) on SIGINT and SIGTERM,
+    # then raises the signal again: a stop asked for, so exit 0
+    try:
+        uvicorn.Server(config).run(sockets=[listener])
+    except KeyboardInterrupt:
+        pass
+
+
+@app.command("templates")
+def templates_cmd(
+    path: Annotated[
+        bool, typer.Option("--path", help="Print only the folder (for scripts).")
+    ] = False,
+) -> None:
+    """Show where the bundled templates are, and list them (DSL and PDDL)."""
+    from .bundled import listing, templates
+
+    root = templates()
+    out.print(str(root))
+    if not path:
+        for f in listing():
+            out.print(f"  {f.as_posix()}")
 
 
 def _interrupt(signum, _frame):

@@ -10,11 +10,12 @@ from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..bundled import templates
 from ..errors import Va2pddlError
 from .worlds import GRID_FLAWS, World, corridor_world, grid
 
 #: where the bundled templates are (the rooms domains and the case studies)
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+TEMPLATES = templates()
 
 CORRIDOR_SIZES = (5, 10, 15, 20, 30, 50, 100, 200, 300, 500)
 GRID_SIZES = (3, 4, 5)

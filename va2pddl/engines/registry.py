@@ -173,3 +173,23 @@ def installed(p: Planner) -> bool:
         e in ENGINE_PACKAGES and importlib.util.find_spec(ENGINE_PACKAGES[e]) is not None
         for e in engines_of(p)
     )
+
+
+def describe(p: Planner, java: bool, found_by_up: bool = False) -> dict:
+    """One row of `va2pddl engines` and of the service's `GET /planners`: whether the
+    planner is usable here (`yes`, or why not), and each feature `yes`, `no` or `ignores`
+    (action costs that it plans without)."""
+    here = found_by_up or installed(p)
+    usable = here and (java or not any("enhsp" in e for e in engines_of(p)))
+    return {
+        "name": p.name,
+        "usable": "yes" if usable else ("no: java not found" if here else "no: not installed"),
+        "optimal": p.optimal,
+        "supports": {
+            f: "yes" if f in p.supports else ("ignores" if f == "action_costs" else "no")
+            for f in FEATURES
+        },
+        "note": p.note,
+        "verified": p.verified,
+        "translate_options": list(p.translate_options),
+    }
