@@ -39,12 +39,15 @@ def commands(out: Path) -> dict[str, list[str]]:
     }
 
 
-def timed(tree: Path, args: list[str]) -> float:
+def timed(tree: Path, args: list[str], cwd: Path) -> float:
+    """One run; from a folder outside every tree, since `-m` puts the working folder first
+    on the path, before PYTHONPATH."""
     env = dict(os.environ, PYTHONPATH=str(tree.resolve()))
     start = time.perf_counter()
     r = subprocess.run(
         [sys.executable, "-m", "va2pddl.cli", *args],
         env=env,
+        cwd=cwd,
         capture_output=True,
         text=True,
         timeout=300,
@@ -53,6 +56,17 @@ def timed(tree: Path, args: list[str]) -> float:
     if r.returncode != 0:
         raise SystemExit(f"{' '.join(args)} failed ({r.returncode}): {r.stderr[-500:]}")
     return seconds
+
+
+def check_tree(tree: Path, cwd: Path) -> None:
+    """The tree's own va2pddl is the one imported (not an installed one)."""
+    env = dict(os.environ, PYTHONPATH=str(tree.resolve()))
+    probe = "import va2pddl; print(va2pddl.__file__)"
+    where = subprocess.run(
+        [sys.executable, "-c", probe], env=env, cwd=cwd, capture_output=True, text=True
+    ).stdout.strip()
+    if not Path(where).resolve().is_relative_to(tree.resolve()):
+        raise SystemExit(f"{tree}: va2pddl comes from {where} instead")
 
 
 def main() -> None:
@@ -64,10 +78,12 @@ def main() -> None:
     trees = dict(t.split("=", 1) for t in a.tree) or {"this": str(ROOT)}
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
+        for path in trees.values():
+            check_tree(Path(path), Path(tmp))
         for name, args in commands(Path(tmp)).items():
             for tree, path in trees.items():
                 # interleaved runs, so that a load change hits every tree alike
-                times = [timed(Path(path), args) for _ in range(a.runs)]
+                times = [timed(Path(path), args, Path(tmp)) for _ in range(a.runs)]
                 row = {
                     "command": name,
                     "tree": tree,

@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 from rich.console import Console
 from rich.markup import escape
-from rich.table import Table
 from rich.text import Text
 
 from .defaults import (
@@ -242,6 +241,8 @@ def virtual_cmd(
     if fmt is Format.json:
         out.print_json(json.dumps(rows))
         return
+    from rich.table import Table
+
     table = Table(
         title=f"virtual actions: {len(vset.semi)} semi, {len(vset.full)} full "
         f"(C = {vset.c}, N = {vset.n})"
@@ -502,6 +503,8 @@ def engines_cmd(
     except Va2pddlError as e:
         _fail(e)
     java = shutil.which("java") is not None
+    from rich.table import Table
+
     table = Table(title="planners (yes = verified by va2pddl's tests, unless marked)")
     for col in ("name", "usable", "optimal", *_SHORT.values()):
         table.add_column(col, no_wrap=True)

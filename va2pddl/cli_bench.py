@@ -8,7 +8,6 @@ from typing import Annotated
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 
 from .bench.configs import CONFIGS as BENCH_CONFIGS
 from .cli import _fail, app, err, out
@@ -53,6 +52,7 @@ def bench_cmd(
 ) -> None:
     """Run every configuration on every task of the suites; write results and plots."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+    from rich.table import Table
 
     from .bench import configs as bench_configs
     from .bench import lab_export, plots, run, suite
@@ -130,6 +130,7 @@ def flaws_cmd(
     import json
 
     from rich.progress import Progress
+    from rich.table import Table
 
     from . import api
     from .bench import flaws
