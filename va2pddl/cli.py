@@ -28,6 +28,7 @@ from .engines.registry import describe
 from .errors import ExitCode, Va2pddlError
 from .model import FULL, SEMI, features
 from .pddl.files import write_atomically
+from .progress import Progress
 from .service.limits import Limits
 
 if TYPE_CHECKING:
@@ -59,6 +60,8 @@ class ReportFormat(str, Enum):
     text = "text"
     json = "json"
     markdown = "markdown"
+    html = "html"
+    dot = "dot"
 
 
 class Mode(str, Enum):
@@ -380,22 +383,23 @@ def explain_cmd(
         if repair_out is not None and repair_out.exists() and not repair_out.is_dir():
             raise Va2pddlError(f"{repair_out}: exists and is not a directory")
         task = _load(domain, problem)
-        e = api.explain(
-            task,
-            planner,
-            max_steps,
-            tuple(no_virtual or ()),
-            timeout,
-            call_timeout,
-            progress=lambda m: err.print(escape(m)),
-            mode=mode.value,
-            prune=prune,
-            max_checks=max_checks,
-            goal_subset=goal_subset,
-            ground_kinds=ground_kinds,
-            repair=Bounds(repairs, repair_time, call_seconds=repair_call_time),
-            alternatives=max_causes if all_causes else 1,
-        )
+        with Progress(err) as progress:
+            e = api.explain(
+                task,
+                planner,
+                max_steps,
+                tuple(no_virtual or ()),
+                timeout,
+                call_timeout,
+                progress=progress,
+                mode=mode.value,
+                prune=prune,
+                max_checks=max_checks,
+                goal_subset=goal_subset,
+                ground_kinds=ground_kinds,
+                repair=Bounds(repairs, repair_time, call_seconds=repair_call_time),
+                alternatives=max_causes if all_causes else 1,
+            )
         if repair_out is not None and e.repairs:
             for path in api.write_repair(e, repair_out, api.task_name(domain, problem)):
                 err.print(f"repaired task: {escape(str(path))}")
@@ -412,12 +416,14 @@ def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
     """Print or write the report, then exit: 0 when explained (or solved)."""
     from . import report
 
-    if fmt is ReportFormat.json:
-        text = report.as_json(e)
-    elif fmt is ReportFormat.markdown:
-        text = report.as_markdown(e)
-    else:
-        text = report.as_text(e)
+    renderers = {
+        ReportFormat.json: report.as_json,
+        ReportFormat.markdown: report.as_markdown,
+        ReportFormat.html: report.as_html,
+        ReportFormat.dot: report.as_dot,
+        ReportFormat.text: report.as_text,
+    }
+    text = renderers[fmt](e)
     if output is not None:
         try:
             write_atomically(
@@ -474,7 +480,7 @@ def explain_plan_cmd(
             tuple(no_virtual or ()),
             confirm,
             timeout,
-            progress=lambda m: err.print(escape(m)),
+            progress=Progress(err),
         )
     except Va2pddlError as exc:
         _fail(exc)

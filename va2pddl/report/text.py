@@ -1,4 +1,4 @@
-"""Render an Explanation as text (rich markup, plain when piped), JSON or Markdown."""
+"""An Explanation as text (rich markup, plain when piped), JSON or Markdown."""
 
 from __future__ import annotations
 
@@ -6,11 +6,12 @@ import json
 
 from rich.markup import escape
 
-from .explain import Explanation, PlanStep
-from .model import NORMAL
-from .repair.changes import describe
+from ..explain import Explanation, PlanStep
+from ..model import NORMAL
+from ..repair.changes import describe
+from .graph import needs_svg
 
-_TITLES = {
+TITLES = {
     "solved": "solved",
     "lack_of_action": "lack of action",
     "layout": "layout problem",
@@ -30,7 +31,7 @@ def _mark(s: PlanStep) -> str:
 
 def as_text(e: Explanation) -> str:
     """Rich markup: the CLI's console styles it in a terminal and prints it plain in a pipe."""
-    lines = [f"[bold]{_TITLES[e.status]}[/] (stage {e.stage}, planner {escape(e.planner)})"]
+    lines = [f"[bold]{TITLES[e.status]}[/] (stage {e.stage}, planner {escape(e.planner)})"]
     lines += [escape(line) for line in e.text.splitlines()]
     if e.plan:
         lines.append("plan:")
@@ -38,7 +39,7 @@ def as_text(e: Explanation) -> str:
             step = f"{i:4}. {escape(str(s))}"
             lines.append(step if s.kind == NORMAL else f"[yellow]{step}{_mark(s)}[/]")
     for i, alt in enumerate(e.alternatives, 2):
-        lines.append(f"[bold]cause {i}: {_TITLES[alt.status]}[/] (stage {alt.stage})")
+        lines.append(f"[bold]cause {i}: {TITLES[alt.status]}[/] (stage {alt.stage})")
         lines += [f"  {escape(line)}" for line in alt.text.splitlines()]
     calls = [c for x in (e, *e.alternatives) for c in x.calls]
     checks = sum(c.purpose in ("minimise", "recheck", "confirm") for c in calls)
@@ -53,7 +54,7 @@ def as_text(e: Explanation) -> str:
 def as_markdown(e: Explanation) -> str:
     """A report a user can paste into an issue."""
     out = [
-        f"## va2pddl: {_TITLES[e.status]}",
+        f"## va2pddl: {TITLES[e.status]}",
         "",
         f"Stage {e.stage}, planner `{e.planner}`.",
         "",
@@ -68,6 +69,8 @@ def as_markdown(e: Explanation) -> str:
         out += ["", "### Goal list", ""] + [f"{i}. `{g}`" for i, g in enumerate(e.goal_list, 1)]
     if e.ring:
         out += ["", "Ring: " + " → ".join(f"`{g}`" for g in (*e.ring, e.ring[0]))]
+    if e.goal_list:  # drawn where the viewer shows inline SVG
+        out += ["", needs_svg(e)]
     if e.static_unmet:
         out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
     if e.repairs:
@@ -78,7 +81,7 @@ def as_markdown(e: Explanation) -> str:
             for i, r in enumerate(e.repairs, 1)
         ]
     for i, alt in enumerate(e.alternatives, 2):
-        out += ["", f"### Cause {i}: {_TITLES[alt.status]}", "", "```", alt.text, "```"]
+        out += ["", f"### Cause {i}: {TITLES[alt.status]}", "", "```", alt.text, "```"]
     out += [
         "",
         "### Planner calls",
