@@ -144,7 +144,6 @@ def test_an_unsolvable_template_gets_virtual_steps_and_the_explanation(server, t
     virtual = [s for s in result["plan"] if s["kind"] != "normal"]
     assert virtual
     # named as `compile --virtual all` names them
-    (ROOMS / "case2.va").exists()
     subprocess.run(
         [
             sys.executable,
