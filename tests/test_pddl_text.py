@@ -131,3 +131,15 @@ def test_the_keywords_are_those_up_renames():
     from unified_planning.io.pddl_writer import GENERAL_PDDL_KEYWORDS
 
     assert set(GENERAL_PDDL_KEYWORDS) <= KEYWORDS
+
+
+def test_a_pddl_task_is_left_to_up():
+    """PDDL input has what the DSL has not (types, inferred requirements, cost functions):
+    UP reads it anyway, so UP writes it."""
+    from va2pddl.tasks import load
+
+    task = load(
+        TEMPLATES / "pddl" / "gripper" / "domain.pddl",
+        TEMPLATES / "pddl" / "gripper" / "problem.pddl",
+    )
+    assert pddl_texts(task, task.domain.actions, "t") is None

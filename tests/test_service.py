@@ -190,6 +190,9 @@ def test_a_bad_file_is_400_with_its_position(server):
         (b'{"domain": "x"}', "'problem' must be"),
         (b'{"domain": "x", "problem": "y", "options": {"mode": "slow"}}', "'mode' must"),
         (b'{"domain": "x", "problem": "y", "options": {"colour": 1}}', "unknown option"),
+        (b'{"domain": "x", "problem": "y", "options": {"timeout": NaN}}', "not JSON"),
+        (b"[" * 100_000, "not JSON"),
+        (b'{"domain": "\\ud800", "problem": "y"}', "not valid Unicode"),
     ],
 )
 def test_a_bad_request_is_400(server, body, message):

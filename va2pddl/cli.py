@@ -569,7 +569,7 @@ def serve_cmd(
         int, typer.Option("--max-bytes", min=1000, help="Bytes a request may have (413).")
     ] = _SERVE.max_bytes,
     max_queue: Annotated[
-        int, typer.Option("--max-queue", min=0, help="Requests that may wait (503 beyond).")
+        int, typer.Option("--max-queue", min=1, help="Requests that may wait (503 beyond).")
     ] = _SERVE.max_queue,
     keep: Annotated[
         float, typer.Option("--keep", min=1.0, help="Seconds a finished job is kept.")

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import hashlib
+import os
+import sys
 from functools import lru_cache
 from importlib.resources import files
 from pathlib import Path
 
+import lark
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
@@ -59,9 +63,31 @@ _READABLE = {
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     grammar = files("va2pddl.dsl").joinpath("grammar.lark").read_text(encoding="utf-8")
-    # cache=True: lark keeps the built LALR tables in the temporary directory, keyed by the
-    # grammar, the options and lark's version; building them costs 0.1 s of every start
-    return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True, cache=True)
+    # lark keeps the built LALR tables in a cache file (building them costs 0.1 s of every
+    # start); the file is unpickled, so it lives in a folder of the user's own (mode 0700),
+    # not in the shared temporary folder
+    return Lark(
+        grammar,
+        parser="lalr",
+        lexer="contextual",
+        propagate_positions=True,
+        cache=_cache_file(grammar),
+    )
+
+
+def _cache_file(grammar: str) -> str | bool:
+    """A private cache file for the grammar's tables, or False (no cache) where the user's
+    cache folder cannot be made private."""
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "va2pddl"
+    try:
+        base.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = base.stat()
+        if st.st_uid != os.getuid() or st.st_mode & 0o077:
+            return False
+    except OSError:
+        return False
+    key = hashlib.sha256(f"{lark.__version__}|{sys.version}|{grammar}".encode()).hexdigest()
+    return str(base / f"grammar-{key[:16]}.lark")
 
 
 def parse(text: str, source: str = "<string>") -> Spec:

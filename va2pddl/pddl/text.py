@@ -46,7 +46,12 @@ def plain_names(task: Task, actions: Sequence[Action], name: str) -> bool:
     lower = [n.lower() for n in names]
     if any(not _PLAIN.fullmatch(n) or n in KEYWORDS for n in lower):
         return False
-    return len(set(lower)) == len(lower) and not any(a.cost_term for a in actions)
+    # what only PDDL input has (a PDDL type, a requirement inferred, a cost function, an
+    # action without effects, whose cost UP's writer drops) is left to UP
+    pddl_only = any(p.is_type or p.inferred for p in task.domain.predicates) or any(
+        a.cost_term is not None or not a.effects for a in actions
+    )
+    return len(set(lower)) == len(lower) and not pddl_only
 
 
 def pddl_texts(
@@ -83,7 +88,7 @@ def _requirements(task: Task, actions: Sequence[Action]) -> str:
         for e in a.effects:
             if isinstance(e, When):
                 scan(e.condition)
-                cond = True
+                cond = cond or e.condition != And(())
     for g in task.problem.goal if task.problem else ():
         scan(g)
     words = [":strips", ":typing"]
@@ -172,8 +177,12 @@ def _effect(e, scope: dict[str, str]) -> str:
         inner = _variables([v.name for v in e.forall], scope)
         cond = _formula(e.condition, inner)
         bound = _typed({v.name: inner[v.name] for v in e.forall}).strip()
-        # one simple effect at a time, as UP holds them
-        parts = [f"(when {cond} {_literal(s, inner)})" for s in e.effects]
+        # one simple effect at a time, as UP holds them; no `when` for a true condition
+        plain = e.condition == And(())
+        parts = [
+            _literal(s, inner) if plain else f"(when {cond} {_literal(s, inner)})"
+            for s in e.effects
+        ]
         return " ".join(f"(forall ({bound}) {p})" if e.forall else p for p in parts)
     return _literal(e, scope)
 

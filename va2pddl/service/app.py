@@ -16,14 +16,14 @@ import shutil
 from collections.abc import AsyncIterator
 
 from starlette.applications import Starlette
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse
 from starlette.routing import Route
 
 from ..defaults import MODES
 from ..engines import PLANNERS
 from ..engines.registry import describe
-from .jobs import Pool, QueueFull
+from .jobs import Closed, Pool, QueueFull
 from .limits import Limits
 
 #: the options `/explain` takes, with their types
@@ -57,19 +57,26 @@ async def _body(request: Request, limits: Limits) -> dict:
             f"request: {declared} bytes, more than the limit of {limits.max_bytes}", 413
         )
     data = bytearray()
-    async for chunk in request.stream():
-        data += chunk
-        if len(data) > limits.max_bytes:
-            raise BadRequest(f"request: more than the limit of {limits.max_bytes} bytes", 413)
     try:
-        body = json.loads(data)
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise BadRequest(f"request: not JSON: {e}") from None
+        async for chunk in request.stream():
+            data += chunk
+            if len(data) > limits.max_bytes:
+                raise BadRequest(f"request: more than the limit of {limits.max_bytes} bytes", 413)
+    except ClientDisconnect:
+        raise BadRequest("request: the client disconnected", 499) from None
+    try:
+        body = json.loads(data, parse_constant=_no_constant)
+    except (UnicodeDecodeError, ValueError, RecursionError) as e:
+        raise BadRequest(f"request: not JSON: {str(e) or type(e).__name__}") from None
     if not isinstance(body, dict):
         raise BadRequest('request: expected an object {"domain": ..., "problem": ...}')
     for key in ("domain", "problem"):
         if not isinstance(body.get(key), str) or not body[key].strip():
             raise BadRequest(f"request: {key!r} must be the text of the {key} file")
+        try:
+            body[key].encode("utf-8")
+        except UnicodeEncodeError:
+            raise BadRequest(f"request: {key!r} is not valid Unicode text") from None
     options = body.get("options", {})
     if not isinstance(options, dict):
         raise BadRequest("request: 'options' must be an object")
@@ -89,12 +96,17 @@ async def _body(request: Request, limits: Limits) -> dict:
     return {"domain": body["domain"], "problem": body["problem"], "options": options}
 
 
+def _no_constant(name: str):
+    raise ValueError(f"{name} is no JSON number")
+
+
 def _job(body: dict, limits: Limits, solve: bool) -> dict:
     """The worker's request: explain within the service's time (a `timeout` option may
-    shorten it); the worker itself is killed 10 s after that, start-up included."""
+    shorten it); the worker itself is killed 10 s after that, start-up included. /solve
+    searches no repairs unless asked to."""
     options = dict(body["options"])
     if solve:
-        options = {"repairs": 0}
+        options.setdefault("repairs", 0)
     options["timeout"] = min(options.get("timeout", limits.seconds), limits.seconds)
     return {**body, "options": options, "limit": options["timeout"] + 10.0}
 
@@ -128,15 +140,19 @@ def _editor_answer(answer: dict) -> dict:
 async def _unless_gone(request: Request, work: asyncio.Future) -> dict | None:
     """The work's result, or None once the client has gone (the work is then cancelled,
     which kills its worker)."""
-    while True:
-        done, _ = await asyncio.wait({work}, timeout=0.5)
-        if done:
-            return work.result()
-        if await request.is_disconnected():
+    try:
+        while True:
+            done, _ = await asyncio.wait({work}, timeout=0.5)
+            if done:
+                return work.result()
+            if await request.is_disconnected():
+                break
+    finally:  # gone, or this handler cancelled (a shutdown): the work goes too
+        if not work.done():
             work.cancel()
             with contextlib.suppress(asyncio.CancelledError):
                 await work
-            return None
+    return None
 
 
 def build_app(limits: Limits | None = None) -> Starlette:
@@ -181,6 +197,8 @@ def build_app(limits: Limits | None = None) -> Starlette:
             answer = await _unless_gone(request, asyncio.ensure_future(pool().run(job)))
         except QueueFull as e:
             return _failure(f"the queue is full: {e}", 503)
+        except Closed as e:
+            return _failure(str(e), 503)
         except asyncio.TimeoutError:
             return _failure(f"no answer within {job['limit']:.0f} s", 504)
         except RuntimeError as e:
@@ -188,7 +206,7 @@ def build_app(limits: Limits | None = None) -> Starlette:
         if answer is None:  # the client has gone: nobody reads this
             return _failure("the client disconnected", 499)
         if not answer["ok"]:
-            return _failure(answer["error"], 400)
+            return _failure(answer["error"], 500 if answer.get("internal") else 400)
         return JSONResponse(_editor_answer(answer))
 
     async def explain(request: Request) -> JSONResponse:
@@ -198,6 +216,8 @@ def build_app(limits: Limits | None = None) -> Starlette:
             return _failure(str(e), e.status)
         except QueueFull as e:
             return _failure(f"the queue is full: {e}", 503)
+        except Closed as e:
+            return _failure(str(e), 503)
         body = {"id": job.id, "status": job.status, "position": pool().position(job.id)}
         return JSONResponse(body, status_code=202)
 

@@ -53,6 +53,8 @@ def answer(request: dict) -> dict:
             )
         except Va2pddlError as err:
             return {"ok": False, "error": str(err)}
+        except Exception as err:  # a bug of va2pddl's: said as one, never a traceback
+            return {"ok": False, "internal": True, "error": f"internal error: {err!r}"}
         finally:
             os.chdir("/")
     text = Text.from_markup(report.as_text(e)).plain
