@@ -5,8 +5,10 @@ one or more source trees side by side in one run.
         --out benchmarks/startup/results.json
 
 Each tree runs as `python -m va2pddl.cli` with PYTHONPATH set to it, so that two commits
-compare under the same interpreter and packages. `explain` of the paper's Case 1 is timed
-too: it imports UP's engines and makes its planner calls, so its figure is start-up plus work.
+compare under the same interpreter and packages; `--env NAME=VENV` adds the `va2pddl`
+console script of a virtual environment (a wheel install, as users run it). `explain` of
+the paper's Case 1 is timed too: it imports UP's engines and makes its planner calls, so its
+figure is start-up plus work.
 """
 
 from __future__ import annotations
@@ -39,13 +41,18 @@ def commands(out: Path) -> dict[str, list[str]]:
     }
 
 
-def timed(tree: Path, args: list[str], cwd: Path) -> float:
+def timed(tree: Path, args: list[str], cwd: Path, script: bool = False) -> float:
     """One run; from a folder outside every tree, since `-m` puts the working folder first
-    on the path, before PYTHONPATH."""
+    on the path, before PYTHONPATH. `script`: `tree` is a virtual environment, run its
+    console script."""
     env = dict(os.environ, PYTHONPATH=str(tree.resolve()))
+    command = [sys.executable, "-m", "va2pddl.cli"]
+    if script:
+        env.pop("PYTHONPATH")
+        command = [str(tree / "bin" / "va2pddl")]
     start = time.perf_counter()
     r = subprocess.run(
-        [sys.executable, "-m", "va2pddl.cli", *args],
+        [*command, *args],
         env=env,
         cwd=cwd,
         capture_output=True,
@@ -72,27 +79,31 @@ def check_tree(tree: Path, cwd: Path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tree", action="append", default=[], help="NAME=PATH (repeatable)")
+    ap.add_argument("--env", action="append", default=[], help="NAME=VENV (repeatable)")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "startup" / "results.json")
     a = ap.parse_args()
-    trees = dict(t.split("=", 1) for t in a.tree) or {"this": str(ROOT)}
+    trees = dict(t.split("=", 1) for t in a.tree) or ({} if a.env else {"this": str(ROOT)})
+    envs = dict(t.split("=", 1) for t in a.env)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for path in trees.values():
             check_tree(Path(path), Path(tmp))
+        runners = [(t, Path(p), False) for t, p in trees.items()]
+        runners += [(n, Path(v), True) for n, v in envs.items()]
         for name, args in commands(Path(tmp)).items():
-            for tree, path in trees.items():
+            for label, where, script in runners:
                 # interleaved runs, so that a load change hits every tree alike
-                times = [timed(Path(path), args, Path(tmp)) for _ in range(a.runs)]
+                times = [timed(where, args, Path(tmp), script) for _ in range(a.runs)]
                 row = {
                     "command": name,
-                    "tree": tree,
+                    "tree": label,
                     "median_s": round(statistics.median(times), 3),
                     "min_s": round(min(times), 3),
                     "max_s": round(max(times), 3),
                 }
                 rows.append(row)
-                print(f"{name:24} {tree:8} median {row['median_s']:.3f} s", flush=True)
+                print(f"{name:24} {label:8} median {row['median_s']:.3f} s", flush=True)
     result = {
         "command": " ".join(sys.argv),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}",
