@@ -30,14 +30,16 @@ ROOMS = ROOT / "templates" / "rooms"
 
 
 def commands(out: Path) -> dict[str, list[str]]:
-    d, c1, c2 = str(ROOMS / "domain.va"), str(ROOMS / "case1.va"), str(ROOMS / "case2.va")
+    d, c2 = str(ROOMS / "domain.va"), str(ROOMS / "case2.va")
+    # the paper's Case 1: the domain without openDoor (lack of action)
+    d1, c1 = str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")
     return {
         "--help": ["--help"],
         "compile": ["compile", d, c2, "-o", str(out / "c")],
         "compile --virtual all": ["compile", d, c2, "--virtual", "all", "-o", str(out / "v")],
-        "virtual": ["virtual", d, c1],
+        "virtual": ["virtual", d, c2],
         "engines": ["engines"],
-        "explain case1": ["explain", d, c1, "--format", "json"],
+        "explain case1": ["explain", d1, c1, "--format", "json"],
     }
 
 
