@@ -143,3 +143,21 @@ def test_a_pddl_task_is_left_to_up():
         TEMPLATES / "pddl" / "gripper" / "problem.pddl",
     )
     assert pddl_texts(task, task.domain.actions, "t") is None
+
+
+def test_a_pddl_task_without_types_or_parameters_is_left_to_up(tmp_path):
+    """Nothing in it looks like PDDL (no type, no inferred requirement): it is still PDDL,
+    and UP writes it (without `:typing`, as UP does for an untyped task)."""
+    from va2pddl.tasks import load
+
+    (tmp_path / "d.pddl").write_text(
+        "(define (domain lamp) (:requirements :strips)"
+        " (:predicates (on) (off))"
+        " (:action switch :parameters () :precondition (off) :effect (and (on) (not (off)))))"
+    )
+    (tmp_path / "p.pddl").write_text(
+        "(define (problem p) (:domain lamp) (:init (off)) (:goal (on)))"
+    )
+    task = load(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    assert task.domain.from_pddl
+    assert pddl_texts(task, task.domain.actions, "t") is None

@@ -223,5 +223,5 @@ def _guard(task, virtual, prefix, names, facts, negated: bool):
         actions.append(v)
     extra = tuple(f for fs in facts.values() for f in fs)
     problem = replace(task.problem, init=task.problem.init + extra)
-    domain = Domain(tuple(preds), task.domain.actions, task.domain.constants)
+    domain = replace(task.domain, predicates=tuple(preds))
     return Task(domain, problem), tuple(actions)

@@ -81,6 +81,8 @@ class Domain:
     predicates: tuple[Predicate, ...]
     actions: tuple[Action, ...]
     constants: tuple[str, ...] = ()
+    # read from PDDL (pddl/read.py): its PDDL is written by UP, which read it (pddl/text.py)
+    from_pddl: bool = field(default=False, compare=False)
 
     @cached_property
     def by_name(self) -> dict[str, Predicate]:

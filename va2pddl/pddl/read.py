@@ -241,7 +241,10 @@ class _Converter:
         if self.used_equality:
             extra.append(Predicate(EQUAL, 2, True, ("x", "y")))
         domain = Domain(
-            tuple(statics + dynamics + extra), actions, tuple(self.names(c) for c in constants)
+            tuple(statics + dynamics + extra),
+            actions,
+            tuple(self.names(c) for c in constants),
+            from_pddl=True,
         )
         if self.psrc is None:
             return Task(domain)

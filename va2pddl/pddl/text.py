@@ -46,9 +46,10 @@ def plain_names(task: Task, actions: Sequence[Action], name: str) -> bool:
     lower = [n.lower() for n in names]
     if any(not _PLAIN.fullmatch(n) or n in KEYWORDS for n in lower):
         return False
-    # what only PDDL input has (a PDDL type, a requirement inferred, a cost function, an
-    # action without effects, whose cost UP's writer drops) is left to UP
-    pddl_only = any(p.is_type or p.inferred for p in task.domain.predicates) or any(
+    # PDDL input is left to UP, which read it anyway (and writes it in its own way: no
+    # types for an untyped task, no cost for an action without effects); so is anything
+    # only PDDL input has (a cost function, an action without effects)
+    pddl_only = task.domain.from_pddl or any(
         a.cost_term is not None or not a.effects for a in actions
     )
     return len(set(lower)) == len(lower) and not pddl_only
