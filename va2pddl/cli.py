@@ -11,10 +11,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.markup import escape
-from rich.text import Text
 
+from .console import LazyConsole, escape
 from .defaults import (
     FAST_PLANNER,
     MAX_CHECKS,
@@ -28,7 +26,6 @@ from .engines.registry import describe
 from .errors import ExitCode, Va2pddlError
 from .model import FULL, SEMI, features
 from .pddl.files import write_atomically
-from .progress import Progress
 from .service.limits import Limits
 
 if TYPE_CHECKING:
@@ -45,10 +42,8 @@ app = typer.Typer(
     no_args_is_help=True,
     help="Explain why a classical planner finds no plan, with virtual actions (Cui & Chen).",
 )
-out = Console(highlight=False, soft_wrap=True)
-if not out.is_terminal:
-    out = Console(highlight=False, soft_wrap=True, width=120)
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+out = LazyConsole()
+err = LazyConsole(stderr=True)
 
 
 class Format(str, Enum):
@@ -166,7 +161,7 @@ def compile_cmd(
     except Va2pddlError as e:
         _fail(e)
     for path in written:
-        out.print(str(path))
+        typer.echo(str(path))  # plain: rich is not imported for it
 
 
 @app.command("plan")
@@ -377,13 +372,14 @@ def explain_cmd(
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
     which changes, each checked by a planner, would make a plan exist."""
     from . import api
+    from .progress import Progress
     from .repair import Bounds
 
     try:
         if repair_out is not None and repair_out.exists() and not repair_out.is_dir():
             raise Va2pddlError(f"{repair_out}: exists and is not a directory")
         task = _load(domain, problem)
-        with Progress(err) as progress:
+        with Progress(err.real) as progress:
             e = api.explain(
                 task,
                 planner,
@@ -414,6 +410,8 @@ def explain_cmd(
 
 def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
     """Print or write the report, then exit: 0 when explained (or solved)."""
+    from rich.text import Text
+
     from . import report
 
     renderers = {
@@ -470,6 +468,7 @@ def explain_plan_cmd(
     the plan alone shows: a candidate verdict.
     """
     from . import api
+    from .progress import Progress
 
     try:
         task = _load(domain, problem)
@@ -480,7 +479,7 @@ def explain_plan_cmd(
             tuple(no_virtual or ()),
             confirm,
             timeout,
-            progress=Progress(err),
+            progress=Progress(err.real),
         )
     except Va2pddlError as exc:
         _fail(exc)

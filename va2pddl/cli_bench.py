@@ -7,10 +7,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 
 from .bench.configs import CONFIGS as BENCH_CONFIGS
 from .cli import _fail, app, err, out
+from .console import escape
 from .errors import Va2pddlError
 
 
@@ -75,7 +75,7 @@ def bench_cmd(
         BarColumn(),
         MofNCompleteColumn(),
         TimeElapsedColumn(),
-        console=err,
+        console=err.real,
     ) as bar:
         job = bar.add_task("bench", total=total)
 
@@ -155,7 +155,7 @@ def flaws_cmd(
             tasks += found
     except Va2pddlError as e:
         _fail(e)
-    with Progress(console=err) as bar:
+    with Progress(console=err.real) as bar:
         job = bar.add_task("flaws", total=len(tasks) * len(flaws.FLAW_TYPES))
 
         def done(line: str) -> None:
