@@ -1,0 +1,86 @@
+"""Where a large corridor's explanation spends its time (issue 13): one `va2pddl explain` of
+the bench's corridor (the last key behind its own door, `--no-virtual robAt`), with its
+planner calls from the JSON report: each call's wall time, the time inside the planner's
+processes, and the rest (va2pddl's own work for the call: building and writing the
+problem, reading the plan), and the run's peak memory (GNU time's maximum resident set: that
+of the largest single process, va2pddl or a planner, not their sum).
+
+    python3 benchmarks/profile_corridor.py --rooms 256 --timeout 600 \
+        --out benchmarks/corridor/profile-256.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from va2pddl.bench.worlds import corridor_world
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rooms", type=int, default=256)
+    ap.add_argument("--timeout", type=float, default=600.0)
+    ap.add_argument("--out", type=Path, required=True)
+    a = ap.parse_args()
+    world = corridor_world(a.rooms)
+    with tempfile.TemporaryDirectory() as tmp:
+        problem = Path(tmp) / f"corridor{a.rooms}.va"
+        problem.write_text(world.problem)
+        report = Path(tmp) / "report.json"
+        command = [
+            "/usr/bin/time", "-v", sys.executable, "-m", "va2pddl.cli", "explain",
+            str(ROOT / "templates" / world.domain), str(problem), "--no-virtual", "robAt",
+            "--timeout", str(a.timeout), "--format", "json", "-o", str(report),
+        ]  # fmt: skip
+        start = time.monotonic()
+        r = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
+        wall = time.monotonic() - start
+        if not report.exists():
+            raise SystemExit(f"no report ({r.returncode}): {r.stderr[-2000:]}")
+        e = json.loads(report.read_text())
+    peak = re.search(r"Maximum resident set size \(kbytes\): (\d+)", r.stderr)
+    calls = [
+        {
+            "stage": c["stage"],
+            "purpose": c["purpose"],
+            "goal": c["goal"],
+            "planner": c["planner"],
+            "status": c["status"],
+            "wall_s": round(c["seconds"], 1),
+            "in_planner_s": round(c["in_planner"], 1),
+            "own_s": round(c["seconds"] - c["in_planner"], 1),
+        }
+        for c in e["calls"]
+    ]
+    result = {
+        "command": " ".join(sys.argv),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+        "rooms": a.rooms,
+        "status": e["status"],
+        "reason": e["reason"],
+        "confirmed": e["confirmed"],
+        "wall_s": round(wall, 1),
+        "in_calls_s": round(sum(c["seconds"] for c in e["calls"]), 1),
+        "largest_process_rss_mb": round(int(peak.group(1)) / 1024) if peak else None,
+        "calls": calls,
+    }
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    a.out.write_text(json.dumps(result, indent=1) + "\n")
+    print(json.dumps({k: v for k, v in result.items() if k != "calls"}, indent=1))
+    for c in calls:
+        print(c)
+
+
+if __name__ == "__main__":
+    main()
