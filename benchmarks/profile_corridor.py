@@ -7,6 +7,10 @@ of the largest single process, va2pddl or a planner, not their sum).
 
     python3 benchmarks/profile_corridor.py --rooms 256 --timeout 600 \
         --out benchmarks/corridor/profile-256.json
+
+`--greedy-skip-reordering` measures a lever of the issue without changing the registry: the
+run's fd-greedy gets the translator option `--skip-variable-reordering` (patched into the
+registry of that one process only).
 """
 
 from __future__ import annotations
@@ -26,20 +30,34 @@ from va2pddl.bench.worlds import corridor_world
 
 ROOT = Path(__file__).resolve().parent.parent
 
+#: the CLI, with fd-greedy's translator told to skip the variable reordering
+PATCHED = """
+import dataclasses, sys
+from va2pddl.engines import registry
+greedy = registry.PLANNERS["fd-greedy"]
+registry.PLANNERS["fd-greedy"] = dataclasses.replace(
+    greedy, translate_options=(registry.SKIP_REORDERING,))
+from va2pddl.cli import main
+sys.argv = ["va2pddl", *sys.argv[1:]]
+main()
+"""
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rooms", type=int, default=256)
     ap.add_argument("--timeout", type=float, default=600.0)
     ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--greedy-skip-reordering", action="store_true")
     a = ap.parse_args()
     world = corridor_world(a.rooms)
     with tempfile.TemporaryDirectory() as tmp:
         problem = Path(tmp) / f"corridor{a.rooms}.va"
         problem.write_text(world.problem)
         report = Path(tmp) / "report.json"
+        cli = ["-c", PATCHED] if a.greedy_skip_reordering else ["-m", "va2pddl.cli"]
         command = [
-            "/usr/bin/time", "-v", sys.executable, "-m", "va2pddl.cli", "explain",
+            "/usr/bin/time", "-v", sys.executable, *cli, "explain",
             str(ROOT / "templates" / world.domain), str(problem), "--no-virtual", "robAt",
             "--timeout", str(a.timeout), "--format", "json", "-o", str(report),
         ]  # fmt: skip
@@ -67,6 +85,7 @@ def main() -> None:
         "command": " ".join(sys.argv),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores",
         "rooms": a.rooms,
+        "greedy_skip_reordering": a.greedy_skip_reordering,
         "status": e["status"],
         "reason": e["reason"],
         "confirmed": e["confirmed"],
