@@ -13,8 +13,8 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from ..dsl.syntax import Add, And, Atom, Del, Formula, Not, Or, Var, When
-from ..model import Action, Task
+from ..dsl.syntax import Add, And, Atom, Formula, Not, Or, Var, When, atoms_of
+from ..model import Action, Task, features
 
 #: the one type (as in build.py, which UP's writer declares)
 OBJECT_TYPE = "entity"
@@ -72,28 +72,14 @@ def pddl_texts(
 
 
 def _requirements(task: Task, actions: Sequence[Action]) -> str:
-    """The requirements PDDLWriter declares for this kind of task, in its order."""
-    neg = disj = cond = False
-
-    def scan(f: Formula) -> None:
-        nonlocal neg, disj
-        if isinstance(f, Not):
-            neg = True
-        elif isinstance(f, And | Or):
-            disj = disj or (isinstance(f, Or) and len(f.items) > 1)
-            for i in f.items:
-                scan(i)
-
-    for a in actions:
-        scan(a.precondition)
-        for e in a.effects:
-            if isinstance(e, When):
-                scan(e.condition)
-                cond = cond or e.condition != And(())
-    for g in task.problem.goal if task.problem else ():
-        scan(g)
+    """The requirements PDDLWriter declares for this kind of task, in its order. It declares
+    conditional effects for every `when` (model.features leaves out the self-cancelling
+    ones, which Fast Downward drops), so those are counted here."""
+    found = features(tuple(actions), task.problem.goal if task.problem else ())
+    cond = any(isinstance(e, When) and e.condition != And(()) for a in actions for e in a.effects)
     words = [":strips", ":typing"]
-    words += [":negative-preconditions"] * neg + [":disjunctive-preconditions"] * disj
+    words += [":negative-preconditions"] * ("negative_preconditions" in found)
+    words += [":disjunctive-preconditions"] * ("disjunctive_preconditions" in found)
     words += [":conditional-effects"] * cond + [":action-costs"]
     return " ".join(words)
 
@@ -195,23 +181,11 @@ def _literal(e, scope: dict[str, str]) -> str:
 
 def _constants(actions: Sequence[Action]) -> set[str]:
     """The objects the actions name: PDDL's constants."""
-    found: set[str] = set()
-
-    def scan(f) -> None:
-        if isinstance(f, Atom):
-            found.update(t.name for t in f.args if not isinstance(t, Var))
-        elif isinstance(f, Not | Add | Del):
-            scan(f.atom)
-        elif isinstance(f, And | Or):
-            for i in f.items:
-                scan(i)
-        elif isinstance(f, When):
-            scan(f.condition)
-            for s in f.effects:
-                scan(s)
-
-    for a in actions:
-        scan(a.precondition)
-        for e in a.effects:
-            scan(e)
-    return found
+    atoms = [
+        atom
+        for a in actions
+        for f in (a.precondition, *(e.condition for e in a.effects if isinstance(e, When)))
+        for atom, _ in atoms_of(f)
+    ]
+    atoms += [atom for a in actions for atom, _ in a.literal_effects()]
+    return {t.name for atom in atoms for t in atom.args if not isinstance(t, Var)}
