@@ -99,21 +99,17 @@ class Pool:
         job = Job(str(next(self._ids)), request)
         self._enqueue(job.id)
         self.jobs[job.id] = job
-        job.task = self._track(asyncio.get_running_loop().create_task(self._background(job)))
-        job.task.add_done_callback(lambda _t: self._unqueue(job.id))
+        task = asyncio.get_running_loop().create_task(self._background(job))
+        job.task = self._track(task, job.id)
+        task.add_done_callback(lambda _t: self._cancelled_unstarted(job))
         return job
 
-    def _unqueue(self, job_id: str) -> None:
-        if job_id in self._waiting:
-            self._waiting.remove(job_id)
-        job = self.jobs.get(job_id)
-        if job is not None and job.finished is None:  # cancelled before it ran
-            job.status, job.error, job.finished, job.request = (
-                "error",
-                "cancelled",
-                time.monotonic(),
-                None,
-            )
+    @staticmethod
+    def _cancelled_unstarted(job: Job) -> None:
+        """A job cancelled before its task ran: its own `finally` never ran either."""
+        if job.finished is None:
+            job.status, job.error, job.request = "error", "cancelled", None
+            job.finished = time.monotonic()
 
     async def _background(self, job: Job) -> None:
         try:
