@@ -316,4 +316,7 @@ def test_the_time_limit_ends_a_run_with_an_honest_verdict():
     assert r.status_code == 200
     e = r.json()["result"]["va2pddl"]
     assert e["status"] == "unexplained" and e["reason"] == "timeout" and not e["confirmed"]
+    # no plan and no virtual steps: an error for the editor, never an empty plan
+    assert r.json()["status"] == "error" and r.json()["result"]["plan"] == []
+    assert r.json()["result"]["error"].startswith("unexplained")
     assert seconds < 12

@@ -120,14 +120,18 @@ def _plan_step(step: dict) -> dict:
 
 def _editor_answer(answer: dict) -> dict:
     """The planning service's answer: the plan (with its virtual steps, when there is no
-    plan) and the explanation text in `output`."""
+    plan) and the explanation text in `output`. A run that gives no steps without a plan
+    (unexplained, an unmet static precondition) is `"status": "error"` with its verdict in
+    `error`, so that no editor shows an empty plan as if one had been found."""
     e = answer["explain"]
     plan = [_plan_step(s) for s in e["plan"] or []]
+    empty = e["status"] != "solved" and not plan
+    first = answer["text"].splitlines()[0] if answer["text"] else e["status"]
     return {
-        "status": "ok",
+        "status": "error" if empty else "ok",
         "result": {
             "output": answer["text"],
-            "error": "",
+            "error": first if empty else "",
             "parse_status": "ok",
             "type": "full",
             "length": len(plan),
