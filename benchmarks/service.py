@@ -13,9 +13,7 @@ import argparse
 import json
 import os
 import platform
-import socket
 import statistics
-import subprocess
 import sys
 import threading
 import time
@@ -23,6 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
+from serving import start as start_server
 
 ROOT = Path(__file__).resolve().parent.parent
 ROOMS = ROOT / "templates" / "rooms"
@@ -54,14 +53,7 @@ def main() -> None:
     ap.add_argument("--requests", type=int, default=20)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "service" / "results.json")
     a = ap.parse_args()
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    url = f"http://127.0.0.1:{port}"
-    server = subprocess.Popen(
-        [sys.executable, "-m", "va2pddl.cli", "serve", "--port", str(port)],
-        stderr=subprocess.DEVNULL,
-    )
+    server, url = start_server()
     peak = 0
     stop = threading.Event()
 
@@ -72,12 +64,6 @@ def main() -> None:
             time.sleep(0.1)
 
     try:
-        for _ in range(300):
-            try:
-                if httpx.get(url + "/health", timeout=1).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                time.sleep(0.2)
         time.sleep(3)  # the spare workers warm
         idle = _tree_rss(server.pid)
         threading.Thread(target=sample, daemon=True).start()

@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import socket
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import httpx
+from serving import start as start_server
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared" / "benchmarks"
@@ -31,23 +30,9 @@ def main() -> None:
     tasks += sorted(SHARED.glob("solvable/*/*/domain.pddl"))[::6]
     if not tasks:
         raise SystemExit(f"{SHARED}: no tasks (the shared benchmarks are beside the checkout)")
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    url = f"http://127.0.0.1:{port}"
-    limit = str(a.time_limit)
-    server = subprocess.Popen(
-        [sys.executable, "-m", "va2pddl.cli", "serve", "--port", str(port), "--time-limit", limit],
-        stderr=subprocess.DEVNULL,
-    )
+    server, url = start_server("--time-limit", str(a.time_limit))
     rows = []
     try:
-        for _ in range(300):
-            try:
-                if httpx.get(url + "/health", timeout=1).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                time.sleep(0.2)
         for domain in tasks:
             problem = domain.parent / "problem.pddl"
             start = time.monotonic()
