@@ -1,16 +1,21 @@
-"""Where a large corridor's explanation spends its time (issue 13): one `va2pddl explain` of
-the bench's corridor (the last key behind its own door, `--no-virtual robAt`), with its
-planner calls from the JSON report: each call's wall time, the time inside the planner's
-processes, and the rest (va2pddl's own work for the call: building and writing the
-problem, reading the plan), and the run's peak memory (GNU time's maximum resident set: that
-of the largest single process, va2pddl or a planner, not their sum).
+"""Where a large corridor's explanation spends its time (issue 13): `va2pddl explain` of
+the bench's corridor (the last key behind its own door, `--no-virtual robAt`), once per
+configuration, one after the other in this process, with the planner calls from the JSON
+report: each call's wall time, the time inside the planner's processes, and the rest
+(va2pddl's own work for the call: building and writing the problem, reading the plan), and
+the run's peak memory (GNU time's maximum resident set: that of the largest single process,
+va2pddl or a planner, not their sum).
 
     python3 benchmarks/profile_corridor.py --rooms 256 --timeout 600 \
-        --out benchmarks/corridor/profile-256.json
+        --configs default no-share --out benchmarks/corridor/profile-256-share.json
 
-`--greedy-skip-reordering` measures a lever of the issue without changing the registry: the
-run's fd-greedy gets the translator option `--skip-variable-reordering` (patched into the
-registry of that one process only).
+Configurations: `default` (the goal-list calls share one translation above
+defaults.SHARE_ATOMS reachable atoms), `no-share` (`--no-share`: a translation per call,
+the configuration before issue 13), `share` (`--share`). `--solvable` takes the corridor's
+solvable twin (its door opened by a key within reach), which stage 0 solves.
+`--greedy-skip-reordering` gives the run's fd-greedy the translator option
+`--skip-variable-reordering` on the per-call path (patched into the registry of that
+one process only).
 """
 
 from __future__ import annotations
@@ -49,8 +54,21 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=600.0)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--greedy-skip-reordering", action="store_true")
+    ap.add_argument("--configs", nargs="+", choices=sorted(FLAGS), default=["default"])
+    ap.add_argument("--solvable", action="store_true")
     a = ap.parse_args()
-    world = corridor_world(a.rooms)
+    runs = [profile(a, config) for config in a.configs]
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    out = runs[0] if len(runs) == 1 else {"command": runs[0]["command"], "runs": runs}
+    a.out.write_text(json.dumps(out, indent=1) + "\n")
+
+
+#: the `explain` options of each configuration
+FLAGS = {"default": [], "no-share": ["--no-share"], "share": ["--share"]}
+
+
+def profile(a, config: str) -> dict:
+    world = corridor_world(a.rooms, a.solvable)
     with tempfile.TemporaryDirectory() as tmp:
         problem = Path(tmp) / f"corridor{a.rooms}.va"
         problem.write_text(world.problem)
@@ -60,6 +78,7 @@ def main() -> None:
             "/usr/bin/time", "-v", sys.executable, *cli, "explain",
             str(ROOT / "templates" / world.domain), str(problem), "--no-virtual", "robAt",
             "--timeout", str(a.timeout), "--format", "json", "-o", str(report),
+            *FLAGS[config],
         ]  # fmt: skip
         start = time.monotonic()
         r = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
@@ -82,23 +101,26 @@ def main() -> None:
         for c in e["calls"]
     ]
     result = {
-        "command": " ".join(sys.argv),
+        "command": "python3 benchmarks/profile_corridor.py " + " ".join(sys.argv[1:]),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores",
         "rooms": a.rooms,
+        "solvable": a.solvable,
+        "config": config,
         "greedy_skip_reordering": a.greedy_skip_reordering,
         "status": e["status"],
         "reason": e["reason"],
+        "goal_list": e["goal_list"],
+        "ring": e["ring"],
         "confirmed": e["confirmed"],
         "wall_s": round(wall, 1),
         "in_calls_s": round(sum(c["seconds"] for c in e["calls"]), 1),
         "largest_process_rss_mb": round(int(peak.group(1)) / 1024) if peak else None,
         "calls": calls,
     }
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    a.out.write_text(json.dumps(result, indent=1) + "\n")
-    print(json.dumps({k: v for k, v in result.items() if k != "calls"}, indent=1))
+    print(json.dumps({k: v for k, v in result.items() if k != "calls"}, indent=1), flush=True)
     for c in calls:
-        print(c)
+        print(c, flush=True)
+    return result
 
 
 if __name__ == "__main__":

@@ -126,6 +126,7 @@ def explain(
     ground_kinds: bool | None = None,
     repair: Bounds = REPAIR_BOUNDS,
     alternatives: int = 1,
+    share: bool | None = None,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -139,7 +140,8 @@ def explain(
     decided per ground atom (ground_kinds.py); None: on in the fast mode only.
     `repair`: the bounds of the repair search (repair/; `max_calls` 0: none).
     `alternatives`: up to this many distinct causes, the first the report itself
-    (orchestrate/alternatives.py).
+    (orchestrate/alternatives.py). `share`: the goal-list calls search one translation
+    (engines/sas.py); None: where pruning found at least defaults.SHARE_ATOMS atoms.
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -164,6 +166,7 @@ def explain(
         prune=(mode == "fast") if prune is None else prune,
         max_checks=max_checks,
         goal_subset=goal_subset,
+        share=share if solver is solve else False,
     )
     run = orchestrate(caller)
     # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans

@@ -20,6 +20,7 @@ from .defaults import (
     REPAIR_CALL_SECONDS,
     REPAIR_SECONDS,
     SATISFICING,
+    SHARE_ATOMS,
 )
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS
 from .engines.registry import describe
@@ -303,6 +304,16 @@ def explain_cmd(
             show_default=False,
         ),
     ] = None,
+    share: Annotated[
+        bool | None,
+        typer.Option(
+            "--share/--no-share",
+            help="Translate the task of the goal-list calls once and search it for each "
+            f"goal (Fast Downward planners); default: when pruning finds at least "
+            f"{SHARE_ATOMS:,} reachable atoms.",
+            show_default=False,
+        ),
+    ] = None,
     max_checks: Annotated[
         int,
         typer.Option(
@@ -390,6 +401,7 @@ def explain_cmd(
                 progress=progress,
                 mode=mode.value,
                 prune=prune,
+                share=share,
                 max_checks=max_checks,
                 goal_subset=goal_subset,
                 ground_kinds=ground_kinds,
@@ -532,6 +544,9 @@ def engines_cmd(
     out.print(table)
     for p in entries:
         translate = f" [translator: {' '.join(p.translate_options)}]" if p.translate_options else ""
+        if p.shared_translate_options:
+            options = " ".join(p.shared_translate_options)
+            translate += f" [shared translation: {options}]"
         line = f"  {p.name}: {p.note}{translate}" + ("" if p.verified else " (unverified)")
         out.print(escape(line))
     out.print(

@@ -8,6 +8,12 @@ DEFAULT_MODE = "fast"
 SATISFICING = "lama+blind"
 FAST_PLANNER = "fd-greedy"
 
+#: the goal-list calls share one translation (engines/sas.py) when pruning found at least
+#: this many atoms reachable: below it a translation per call costs little (a 100-room
+#: corridor has about 10,000) and the calls keep the per-call path that every explanation
+#: of the tests and the bench suite was measured on (README, "Sharing the translation")
+SHARE_ATOMS = 50_000
+
 #: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
 #: the full virtual actions) when --max-checks is not given
 MAX_CHECKS = 12

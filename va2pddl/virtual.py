@@ -175,18 +175,30 @@ def disable(
     disabled grounding, and the precondition `not va_disabled_<name>(params)`: only
     negative preconditions, which every planner here supports, and no equality.
     """
+    facts: dict[str, list[Atom]] = {}
+    for name, args in _targeting(virtual, literals):
+        facts.setdefault(name, []).append(Atom(DISABLED_PREFIX + name, args))
+    if not facts:
+        return task, virtual
+    return _guard(task, virtual, DISABLED_PREFIX, set(facts), facts, negated=True)
+
+
+def disabled_grounds(virtual: tuple[Action, ...], literals: tuple[Atom | Not, ...]) -> set[Ground]:
+    """The ground virtual actions that `disable` switches off for `literals`."""
+    return {(name, tuple(map(str, args))) for name, args in _targeting(virtual, literals)}
+
+
+def _targeting(virtual: tuple[Action, ...], literals: tuple[Atom | Not, ...]):
+    """(schema name, arguments) of each grounding of `virtual` whose effect is one of
+    `literals`."""
     by_target: dict[tuple[str, bool], list[Action]] = {}
     for v in virtual:
         if v.target:  # two schemas share a target where ground_kinds split one
             by_target.setdefault((v.target.predicate, v.target.positive), []).append(v)
-    facts: dict[str, list[Atom]] = {}
     for lit in literals:
         atom = lit.atom if isinstance(lit, Not) else lit
         for v in by_target.get(_key(lit), ()):
-            facts.setdefault(v.name, []).append(Atom(DISABLED_PREFIX + v.name, atom.args))
-    if not facts:
-        return task, virtual
-    return _guard(task, virtual, DISABLED_PREFIX, set(facts), facts, negated=True)
+            yield v.name, atom.args
 
 
 def allow_only(

@@ -17,7 +17,7 @@ from .worlds import GRID_FLAWS, World, corridor_world, grid
 #: where the bundled templates are (the rooms domains and the case studies)
 TEMPLATES = templates()
 
-CORRIDOR_SIZES = (5, 10, 15, 20, 30, 50, 100, 200, 300, 500)
+CORRIDOR_SIZES = (5, 10, 15, 20, 30, 50, 100, 200, 256, 300, 500, 512)
 GRID_SIZES = (3, 4, 5)
 GRID_SEEDS = (0, 1)
 

@@ -48,6 +48,10 @@ class Planner:
     # skipped, fd-greedy's explanations changed on three tasks of tests/ (one in kind), so
     # only lama-first, whose stage-0 answer is a plan or a proof, takes it (README).
     translate_options: tuple[str, ...] = ()
+    # Options for the one translation that the goal-list calls of a large task share
+    # (engines/sas.py): there the order steers the ties of every call of a run, which the
+    # per-call path's explanations were never measured on, so the reordering may go.
+    shared_translate_options: tuple[str, ...] = ()
     # A regular expression of the log that turns UP's UNSOLVABLE_INCOMPLETELY into a proof:
     # SymK exits 12 ("search unsolved, incomplete") also when it has searched everything.
     proof_in_log: str | None = None
@@ -102,6 +106,7 @@ PLANNERS: dict[str, Planner] = {
             ),
             note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
             "but it steers clear of costly (virtual) actions",
+            shared_translate_options=(SKIP_REORDERING,),
         ),
         Planner(
             "fast-downward",
@@ -192,4 +197,5 @@ def describe(p: Planner, java: bool, found_by_up: bool = False) -> dict:
         "note": p.note,
         "verified": p.verified,
         "translate_options": list(p.translate_options),
+        "shared_translate_options": list(p.shared_translate_options),
     }

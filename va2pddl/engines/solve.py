@@ -229,14 +229,14 @@ def _solve_once(
             log = "\n".join(m.message for m in result.log_messages or ())
             if not turn.held:
                 turn.take()
-            return _outcome(problem, p, result, log, seconds, in_planner)
+            return outcome_of(problem, p, result, log, seconds, in_planner)
     except _Cancelled:
         return Outcome("error", p.name, reason="the race was decided before it started")
     finally:
         turn.drop()
 
 
-def _outcome(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:
+def outcome_of(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:
     status, reason = _status(result.status, result.plan is not None, log, p.proof_in_log)
     plan = None
     if status == "solved" and not _valid(problem, result.plan):

@@ -12,13 +12,14 @@ from dataclasses import dataclass, field, replace
 
 from unified_planning.model import Problem as UPProblem
 
-from ..defaults import MAX_CHECKS
-from ..engines import PLANNERS, Outcome, Planner
+from ..defaults import MAX_CHECKS, SHARE_ATOMS
+from ..dsl.syntax import Atom, Not
+from ..engines import PLANNERS, Outcome, Planner, sas
 from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
 from ..pddl.build import to_up
 from ..reach import relaxed_reachable
-from ..virtual import Ground, VirtualSet, allow_only, disable
+from ..virtual import Ground, VirtualSet, allow_only, disable, disabled_grounds
 from .run import Call, Goal, show_goal
 
 Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
@@ -34,6 +35,11 @@ class Attempt:
     outcome: Outcome
     task: Task
     actions: tuple[Action, ...]
+
+
+def _literal(g: Atom | Not) -> sas.Literal:
+    atom, positive = (g.atom, False) if isinstance(g, Not) else (g, True)
+    return atom.pred, positive, tuple(str(a) for a in atom.args)
 
 
 def cost_aware() -> list[str]:
@@ -57,9 +63,16 @@ class Caller:
     max_checks: int = MAX_CHECKS
     # Before the virtual stages, find the goal atoms that fail together (subset.py).
     goal_subset: bool = False
+    # Translate the task of the goal-list calls once and only search it per call, where
+    # the planner is a Fast Downward search (engines/sas.py): True always, None where
+    # pruning found at least SHARE_ATOMS reachable atoms, False never (tests' scripted
+    # solvers). Other planners take `solver` for every call.
+    share: bool | None = False
     calls: list[Call] = field(default_factory=list)
     _start: float = field(default_factory=time.perf_counter)
     _pruned: tuple[Task, tuple[Action, ...]] | None = None
+    _translated: dict = field(default_factory=dict)
+    _reachable: int = 0  # atoms that pruning found reachable
 
     # -- what a stage asks for ---------------------------------------------------------
 
@@ -76,7 +89,8 @@ class Caller:
             task, actions = self._task_for(kinds, goal, base, virtual, disable_goal)
             pruned = i < len(bases) - 1
             tag = "unpruned" if i > 0 and purpose == "stage" else purpose
-            outcome = self.call(stage, goal, task, actions, tag, " [pruned]" if pruned else "")
+            via = self._shared(stage, kinds, goal, base, virtual) if disable_goal else None
+            outcome = self.call(stage, goal, task, actions, tag, " [pruned]" if pruned else "", via)
             if pruned and outcome.status == "solved":
                 # optimal in the pruned task only: a switched-off semi step might be cheaper
                 outcome = replace(outcome, optimal=False)
@@ -107,8 +121,10 @@ class Caller:
         actions: tuple[Action, ...],
         purpose: str = "stage",
         tag: str = "",
+        via: Solver | None = None,
     ) -> Outcome:
-        """One planner call, recorded; a spent time budget answers `timeout` unasked."""
+        """One planner call (by `via`, if given, else by the solver), recorded; a spent
+        time budget answers `timeout` unasked."""
         planner = self._planner(stage)
         shown = show_goal(goal) + tag
         limit = self._remaining()
@@ -119,7 +135,7 @@ class Caller:
             self.progress(
                 f"  {what}planning for {shown} with {planner.name} ({len(actions)} action schemas)"
             )
-            outcome = self.solver(to_up(task, actions), planner, limit)
+            outcome = (via or self.solver)(to_up(task, actions), planner, limit)
         self.calls.append(
             Call(
                 stage,
@@ -138,6 +154,41 @@ class Caller:
         return outcome
 
     # -- helpers -----------------------------------------------------------------------
+
+    def _shared(self, stage: int, kinds, goal: Goal, base: Task, virtual) -> Solver | None:
+        """A solver for a goal-list call that searches the SAS task of `base` with the
+        virtual actions of `kinds`, translated once for all such calls (engines/sas.py):
+        the call's goal is set and its switched-off ground actions are left out. Where the
+        translator fails or the goal is not in the SAS task, the call takes `solver`."""
+        wanted = self._reachable >= SHARE_ATOMS if self.share is None else self.share
+        if not wanted or sas.search_config(self._planner(stage)) is None:
+            return None
+        assert base.problem is not None
+        kept = tuple(a for a in virtual if a.kind in kinds)
+        off = disabled_grounds(kept, goal)
+        literals = tuple(_literal(g) for g in goal)
+
+        def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
+            key = (id(base), kinds)
+            t = self._translated.get(key)
+            spent = 0.0
+            if t is None:
+                whole = Task(base.domain, replace(base.problem, goal=goal))
+                actions = self.task.domain.actions + kept
+                t = sas.translate(to_up(whole, actions), p.shared_translate_options, limit)
+                if isinstance(t, Outcome) and t.status == "timeout":
+                    return replace(t, planner=p.name)  # not kept: a later call may try again
+                self._translated[key] = t
+                spent = t.seconds
+            if isinstance(t, Outcome):
+                return self.solver(problem, p, limit)
+            left = None if limit is None else max(limit - spent, 0.1)
+            o = sas.search(t, problem, literals, off, p, left)
+            if o is None:
+                return self.solver(problem, p, limit)
+            return replace(o, seconds=o.seconds + spent, in_planner=o.in_planner + spent)
+
+        return solve
 
     def _planner(self, stage: int) -> Planner:
         if stage == 0:
@@ -173,6 +224,7 @@ class Caller:
             if reach is None:
                 self._pruned = (self.task, self.virtual.all)
             else:
+                self._reachable = len(reach)
                 atoms = tuple(sorted(reach, key=str))
                 task, semi = disable(self.task, self.virtual.semi, atoms)
                 full = tuple(a for a in self.virtual.all if a.kind == FULL)
