@@ -167,13 +167,13 @@ class Caller:
         kept = tuple(a for a in virtual if a.kind in kinds)
         off = disabled_grounds(kept, goal)
         literals = tuple(_literal(g) for g in goal)
+        whole = Task(base.domain, replace(base.problem, goal=goal))  # every virtual action on
 
         def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
             key = (id(base), kinds)
             t = self._translated.get(key)
             spent = 0.0
             if t is None:
-                whole = Task(base.domain, replace(base.problem, goal=goal))
                 actions = self.task.domain.actions + kept
                 t = sas.translate(to_up(whole, actions), p.shared_translate_options, limit)
                 if isinstance(t, Outcome) and t.status == "timeout":
