@@ -7,7 +7,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from functools import cached_property
 
-from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, conjuncts
+from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When, atoms_of, conjuncts
 from .errors import Va2pddlError
 from .model import FULL, SEMI, Action, Domain, Predicate, Target, Task
 
@@ -181,6 +181,28 @@ def disable(
     if not facts:
         return task, virtual
     return _guard(task, virtual, DISABLED_PREFIX, set(facts), facts, negated=True)
+
+
+def asked_for(task: Task) -> frozenset[tuple[str, bool]]:
+    """The (predicate, polarity) pairs that some precondition, effect condition or goal
+    literal of `task` reads. A virtual action whose literal is none of them is never of use
+    to a plan: without it, every plan that took it is still a plan, and a cheaper one
+    (issue 13: "ground fewer virtual actions")."""
+    assert task.problem is not None
+    asked = {(a.pred, pos) for g in task.problem.goal for a, pos in atoms_of(g)}
+    for action in task.domain.actions:
+        asked |= {(a.pred, pos) for a, pos in atoms_of(action.precondition)}
+        for e in action.effects:
+            if isinstance(e, When):
+                asked |= {(a.pred, pos) for a, pos in atoms_of(e.condition)}
+    return frozenset(asked)
+
+
+def of_use(virtual: tuple[Action, ...], asked: frozenset[tuple[str, bool]]):
+    """The virtual actions whose literal is asked for (`asked_for`)."""
+    return tuple(
+        v for v in virtual if v.target is None or (v.target.predicate, v.target.positive) in asked
+    )
 
 
 def disabled_grounds(virtual: tuple[Action, ...], literals: tuple[Atom | Not, ...]) -> set[Ground]:

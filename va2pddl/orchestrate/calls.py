@@ -19,7 +19,15 @@ from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
 from ..pddl.build import to_up
 from ..reach import relaxed_reachable
-from ..virtual import Ground, VirtualSet, allow_only, disable, disabled_grounds
+from ..virtual import (
+    Ground,
+    VirtualSet,
+    allow_only,
+    asked_for,
+    disable,
+    disabled_grounds,
+    of_use,
+)
 from .run import Call, Goal, show_goal
 
 Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
@@ -157,14 +165,16 @@ class Caller:
 
     def _shared(self, stage: int, kinds, goal: Goal, base: Task, virtual) -> Solver | None:
         """A solver for a goal-list call that searches the SAS task of `base` with the
-        virtual actions of `kinds`, translated once for all such calls (engines/sas.py):
+        virtual actions of `kinds` that are of use (`virtual.of_use`), translated once for
+        all such calls (engines/sas.py):
         the call's goal is set and its switched-off ground actions are left out. Where the
         translator fails or the goal is not in the SAS task, the call takes `solver`."""
         wanted = self._reachable >= SHARE_ATOMS if self.share is None else self.share
         if not wanted or sas.search_config(self._planner(stage)) is None:
             return None
         assert base.problem is not None
-        kept = tuple(a for a in virtual if a.kind in kinds)
+        # the virtual actions that no precondition or goal asks for are left out as well
+        kept = of_use(tuple(a for a in virtual if a.kind in kinds), asked_for(self.task))
         off = disabled_grounds(kept, goal)
         literals = tuple(_literal(g) for g in goal)
         whole = Task(base.domain, replace(base.problem, goal=goal))  # every virtual action on
