@@ -117,3 +117,37 @@ def test_compile_writes_the_virtual_actions_asked_for(kinds, expect, tmp_path, r
     domain = (tmp_path / "domain.pddl").read_text()
     for name in ("full_e_doorstatus", "semi_e_robat"):
         assert (f"(:action {name}" in domain) == (name in expect)
+
+
+def test_only_the_virtual_actions_whose_literal_is_asked_for_are_of_use():
+    """In the rooms world no precondition or goal reads a negated atom, so no semi_d_
+    action is of use; each semi_e_ one is (issue 13)."""
+    from va2pddl.virtual import asked_for, of_use
+
+    task = load("rooms-case2")
+    vset = api.virtual(task)
+    asked = asked_for(task)
+    assert ("doorStatus", True) in asked and ("robAt", True) in asked
+    assert not any(not positive for _p, positive in asked)
+    kept = of_use(vset.all, asked)
+    assert {a.name for a in kept} == {a.name for a in vset.all if a.name.startswith("semi_e_")}
+
+
+def test_a_negated_goal_makes_the_delete_virtual_action_of_use():
+    """gripper reads every atom positively only; a goal `not at(Ball1, roomA)` asks for
+    the negation of `at`."""
+    from dataclasses import replace
+
+    from va2pddl.dsl.syntax import Atom, Const, Not
+    from va2pddl.model import Task
+    from va2pddl.virtual import asked_for, of_use
+
+    from .conftest import TEMPLATES
+
+    task = api.load(TEMPLATES / "pddl/gripper/domain.pddl", TEMPLATES / "pddl/gripper/problem.pddl")
+    goal = (Not(Atom("at", (Const("Ball1"), Const("roomA")))),)
+    negated = Task(task.domain, replace(task.problem, goal=goal))
+    names = {a.name for a in of_use(api.virtual(negated).all, asked_for(negated))}
+    assert any(n.startswith("semi_d_at") for n in names)
+    names = {a.name for a in of_use(api.virtual(task).all, asked_for(task))}
+    assert not any(n.startswith("semi_d_") for n in names)
