@@ -3,8 +3,9 @@ the bench's corridor (the last key behind its own door, `--no-virtual robAt`), o
 configuration, one after the other in this process, with the planner calls from the JSON
 report: each call's wall time, the time inside the planner's processes, and the rest
 (va2pddl's own work for the call: building and writing the problem, reading the plan), and
-the run's peak memory (GNU time's maximum resident set: that of the largest single process,
-va2pddl or a planner, not their sum).
+the run's peak memory twice: GNU time's maximum resident set (that of the largest single
+process, va2pddl or a planner) and the largest sum over all its processes, sampled every
+0.5 s.
 
     python3 benchmarks/profile_corridor.py --rooms 256 --timeout 600 \
         --configs default no-share --out benchmarks/corridor/profile-256-share.json
@@ -63,6 +64,27 @@ def main() -> None:
     a.out.write_text(json.dumps(out, indent=1) + "\n")
 
 
+def tree_rss_kb(root: int) -> int:
+    """The resident memory of `root` and all its descendants now (planners run in sessions
+    of their own, so the tree is found by parent ids in /proc)."""
+    parent, rss = {}, {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            fields = dict(line.split(":", 1) for line in (d / "status").read_text().splitlines())
+        except (OSError, ValueError):
+            continue
+        parent[int(d.name)] = int(fields.get("PPid", "0"))
+        rss[int(d.name)] = int(fields.get("VmRSS", "0 kB").split()[0])
+    tree, grown = {root}, True
+    while grown:
+        more = {pid for pid, pp in parent.items() if pp in tree} - tree
+        tree |= more
+        grown = bool(more)
+    return sum(rss.get(pid, 0) for pid in tree)
+
+
 #: the `explain` options of each configuration
 FLAGS = {"default": [], "no-share": ["--no-share"], "share": ["--share"]}
 
@@ -81,7 +103,14 @@ def profile(a, config: str) -> dict:
             *FLAGS[config],
         ]  # fmt: skip
         start = time.monotonic()
-        r = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
+        out, err = Path(tmp) / "stdout", Path(tmp) / "stderr"
+        with open(out, "w") as o, open(err, "w") as e_:
+            proc = subprocess.Popen(command, stdout=o, stderr=e_, text=True, cwd=tmp)
+            total_peak = 0
+            while proc.poll() is None:
+                total_peak = max(total_peak, tree_rss_kb(proc.pid))
+                time.sleep(0.5)
+        r = subprocess.CompletedProcess(command, proc.returncode, out.read_text(), err.read_text())
         wall = time.monotonic() - start
         if not report.exists():
             raise SystemExit(f"no report ({r.returncode}): {r.stderr[-2000:]}")
@@ -115,6 +144,7 @@ def profile(a, config: str) -> dict:
         "wall_s": round(wall, 1),
         "in_calls_s": round(sum(c["seconds"] for c in e["calls"]), 1),
         "largest_process_rss_mb": round(int(peak.group(1)) / 1024) if peak else None,
+        "all_processes_rss_mb": round(total_peak / 1024),
         "calls": calls,
     }
     print(json.dumps({k: v for k, v in result.items() if k != "calls"}, indent=1), flush=True)
