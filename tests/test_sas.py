@@ -122,6 +122,9 @@ def test_a_run_that_shares_its_translation_gives_the_same_kind_of_explanation(mo
     goal_list = [c for c in shared.calls if c.stage == 2 and c.purpose in ("stage", "unpruned")]
     bases = {c.purpose for c in goal_list}
     assert len(translations) == len(bases) < len(goal_list)
+    recorded = [c for c in shared.calls if c.purpose == "translation"]
+    assert len(recorded) == len(translations) and all(c.status == "done" for c in recorded)
+    assert not any(c.purpose == "translation" for c in plain.calls)
     assert shared.verdict == plain.verdict == "layout"
     assert shared.goal_list[0] == plain.goal_list[0]
 

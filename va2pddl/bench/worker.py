@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..orchestrate import REACHABILITY
+from ..orchestrate import REACHABILITY, TRANSLATION
 from . import configs
 from .score import causes
 
@@ -55,7 +55,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "wall": wall,
         "startup": startup,
         "planner_seconds": planner,
-        "calls": sum(1 for c in e.calls if c.goal != REACHABILITY),
+        "calls": sum(1 for c in e.calls if c.goal not in (REACHABILITY, TRANSLATION)),
         "checks": sum(1 for c in e.calls if c.purpose in ("minimise", "recheck")),
         "check_seconds": sum(c.seconds for c in e.calls if c.purpose in ("minimise", "recheck")),
         "confirmed": e.confirmed,

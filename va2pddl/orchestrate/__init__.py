@@ -3,7 +3,7 @@
 what one plan alone shows (one_plan.py)."""
 
 from .alternatives import alternatives, used_literals
-from .calls import MAX_CHECKS, REACHABILITY, Attempt, Caller, Solver, cost_aware
+from .calls import MAX_CHECKS, REACHABILITY, TRANSLATION, Attempt, Caller, Solver, cost_aware
 from .one_plan import confirm, plan_verdict
 from .run import LIMITS, Call, Goal, Run, Why, show_goal
 from .stages import MAX_GOALS, STAGES, Found, Stage, orchestrate
@@ -13,6 +13,7 @@ __all__ = [
     "MAX_CHECKS",
     "MAX_GOALS",
     "REACHABILITY",
+    "TRANSLATION",
     "STAGES",
     "Attempt",
     "Call",

@@ -34,6 +34,8 @@ Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
 
 #: the goal recorded for the relaxed-reachability run of `prune` (no planner call)
 REACHABILITY = "(relaxed reachability)"
+#: the goal recorded for the translation that the goal-list calls share (engines/sas.py)
+TRANSLATION = "(shared translation)"
 
 
 @dataclass(frozen=True)
@@ -182,21 +184,16 @@ class Caller:
         def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
             key = (id(base), kinds)
             t = self._translated.get(key)
-            spent = 0.0
             if t is None:
-                actions = self.task.domain.actions + kept
-                t = sas.translate(to_up(whole, actions), p.shared_translate_options, limit)
+                t = self._translate(stage, whole, kept, p, limit)
                 if isinstance(t, Outcome) and t.status == "timeout":
                     return replace(t, planner=p.name)  # not kept: a later call may try again
                 self._translated[key] = t
-                spent = t.seconds
+                limit = self._remaining()
             if isinstance(t, Outcome):
                 return self.solver(problem, p, limit)
-            left = None if limit is None else max(limit - spent, 0.1)
-            o = sas.search(t, problem, literals, off, p, left)
-            if o is None:
-                return self.solver(problem, p, limit)
-            return replace(o, seconds=o.seconds + spent, in_planner=o.in_planner + spent)
+            o = sas.search(t, problem, literals, off, p, limit)
+            return self.solver(problem, p, limit) if o is None else o
 
         return solve
 
@@ -219,6 +216,20 @@ class Caller:
         if disable_goal:
             task, kept = disable(task, kept, goal)
         return task, self.task.domain.actions + kept
+
+    def _translate(self, stage: int, whole: Task, kept, p: Planner, limit: float | None):
+        """The shared translation (engines/sas.py), recorded as a call of its own."""
+        start = time.perf_counter()
+        up_problem = to_up(whole, self.task.domain.actions + kept)
+        t = sas.translate(up_problem, p.shared_translate_options, limit)
+        status = t.status if isinstance(t, Outcome) else "done"
+        inside = t.seconds if isinstance(t, Outcome | sas.Translated) else 0.0
+        seconds = round(time.perf_counter() - start, 3)
+        self.calls.append(
+            Call(stage, TRANSLATION, status, seconds, round(inside, 3), p.name, "translation")
+        )
+        self.progress(f"  shared translation: {status} in {seconds:.2f} s")
+        return t
 
     def _pruned_base(self, stage: int) -> tuple[Task, tuple[Action, ...]]:
         """The task with the semi virtual actions of relaxed-reachable atoms off. Full ones

@@ -45,7 +45,8 @@ class Call:
     # stage: the stage's own call; goal_subset: a call of the goal-subset search;
     # unpruned: its retry without the pruning; recheck: stage 2
     # without the full virtual actions; minimise: a plan without one virtual step; confirm:
-    # a stage call made for `explain-plan --confirm`; reachability: reach.py (no planner)
+    # a stage call made for `explain-plan --confirm`; reachability: reach.py (no planner);
+    # translation: the translation the goal-list calls share (engines/sas.py, no search)
     purpose: str = "stage"
 
 
