@@ -64,7 +64,7 @@ def test_a_search_of_the_shared_sas_task_answers_as_the_up_path(name):
         off = disabled_grounds(vset.all, (g,))
         atom, positive = (g.atom, False) if isinstance(g, Not) else (g, True)
         lit = (atom.pred, positive, tuple(map(str, atom.args)))
-        o = sas.search(t, problem, (lit,), off, p, None)
+        o = sas.search(t, problem, (lit,), {t.operator(g) for g in off}, p, None)
         if o is None:  # not in the SAS task (a negation of a many-valued variable)
             continue
         compared += 1
@@ -155,3 +155,30 @@ def test_by_default_only_a_task_with_many_reachable_atoms_shares(monkeypatch, th
     run = orchestrate(Caller(task, vset, solve, p, first, prune=True, share=None))
     assert run.verdict == "layout"
     assert bool(translations) == shared
+
+
+def test_a_re_check_with_only_some_virtual_steps_answers_on_the_shared_task_as_on_up():
+    """After a shared run, `restricted` (the re-checks' call) searches the shared SAS task
+    with every other virtual operator left out: with the plan's own virtual steps a plan
+    exists, with none of them there is none (stage 0's proof), as on the UP path; an
+    allowed step that the SAS task lacks takes the UP path."""
+    from va2pddl.orchestrate.checks import grounds
+
+    task = load("rooms-case2")
+    vset = api.virtual(task, None, ())
+    first, p = api._planners(task, vset, "auto", "fast")
+    shared = Caller(task, vset, solve, p, first, prune=True, share=True)
+    run = orchestrate(shared)
+    plain = Caller(task, vset, solve, p, first, prune=True, share=False)
+    goal = run.goal_list[-1]
+    steps = frozenset(grounds(run.plan, vset))
+    assert steps
+    for allowed, expected in ((steps, "solved"), (frozenset(), "unsolvable")):
+        assert shared._shared_restricted(2, goal, allowed) is not None
+        a = shared.restricted(2, goal, allowed, "minimise")
+        b = plain.restricted(2, goal, allowed, "minimise")
+        assert a.status == b.status == expected
+    t = next(iter(shared._translated.values()))
+    assert t.all_but(set(vset.by_name), frozenset({("semi_e_robAt", ("nowhere",))})) is None
+    off = t.all_but(set(vset.by_name), steps)
+    assert off and not {t.operator(g) for g in steps} & off

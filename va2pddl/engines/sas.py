@@ -96,6 +96,20 @@ class Translated:
         words += [w.get_pddl_name(w.problem.object(a)) for a in g[1]]
         return " ".join(words)
 
+    def all_but(self, schemas: set[str], allowed: frozenset[Ground]) -> set[str] | None:
+        """The SAS names of the operators of the named schemas other than the `allowed`
+        ground actions; None where an allowed one is not in this task."""
+        w = self.writer
+        names = {w.get_pddl_name(a) for a in w.problem.actions if a.name in schemas}
+        try:
+            keep = {self.operator(g) for g in allowed}
+        except UPException:  # an action or object the translated task does not have
+            return None
+        present = {name for name, _s, _e in self.operators}
+        if len(keep) < len(allowed) or not keep <= present:
+            return None
+        return {n for n in present if n.split(" ", 1)[0] in names} - keep
+
     def write(self, path: Path, goal: list[tuple[int, int]], off: set[str]) -> None:
         """The task with `goal` and without the operators named in `off`."""
         start, end = self.goal_at
@@ -170,13 +184,13 @@ def search(
     t: Translated,
     problem: Problem,
     goal: tuple[Literal, ...],
-    off: set[Ground],
+    off: set[str],
     p: Planner,
     timeout: float | None,
 ) -> Outcome | None:
-    """Search `t` with planner `p` for `goal`, without the ground actions `off`; the plan is
-    checked on `problem`, the call's own UP problem. None: the goal is not in the SAS task
-    (the caller then takes the UP path)."""
+    """Search `t` with planner `p` for `goal`, without the operators named in `off` (their
+    SAS names: `Translated.operator`); the plan is checked on `problem`, the call's own UP
+    problem. None: the goal is not in the SAS task (the caller then takes the UP path)."""
     from .solve import outcome_of  # solve.py imports UP's engines: only when planning
 
     config = search_config(p)
@@ -187,7 +201,7 @@ def search(
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="va2pddl-search-") as tmp:
         sas, plan = Path(tmp) / "task.sas", Path(tmp) / "sas_plan"
-        t.write(sas, [x for x in pairs if x is not None], {t.operator(g) for g in off})
+        t.write(sas, [x for x in pairs if x is not None], off)
         cmd = [sys.executable, str(driver()), "--plan-file", str(plan), str(sas)]
         cmd += ["--search", config]
         searching = time.perf_counter()

@@ -117,7 +117,8 @@ class Caller:
         p = self.task.problem
         base = Task(self.task.domain, replace(p, goal=goal))
         task, kept = allow_only(base, self.virtual.all, allowed)
-        o = self.call(stage, goal, task, self.task.domain.actions + kept, purpose)
+        via = self._shared_restricted(stage, goal, allowed)
+        o = self.call(stage, goal, task, self.task.domain.actions + kept, purpose, via=via)
         return replace(o, optimal=False)  # optimal among the allowed steps only
 
     def checks_left(self) -> int:
@@ -192,7 +193,7 @@ class Caller:
                 limit = self._remaining()
             if isinstance(t, Outcome):
                 return self.solver(problem, p, limit)
-            o = sas.search(t, problem, literals, off, p, limit)
+            o = sas.search(t, problem, literals, {t.operator(g) for g in off}, p, limit)
             return self.solver(problem, p, limit) if o is None else o
 
         return solve
@@ -216,6 +217,27 @@ class Caller:
         if disable_goal:
             task, kept = disable(task, kept, goal)
         return task, self.task.domain.actions + kept
+
+    def _shared_restricted(
+        self, stage: int, goal: Goal, allowed: frozenset[Ground]
+    ) -> Solver | None:
+        """A solver for a re-check with only the `allowed` ground virtual actions, on the
+        stage-2 translation that the goal-list calls share, where one was made: its other
+        virtual operators are left out. Where an allowed one is not in it, the UP path."""
+        shared = [t for t in self._translated.values() if isinstance(t, sas.Translated)]
+        if not shared or sas.search_config(self._planner(stage)) is None:
+            return None
+        t = shared[0]
+        off = t.all_but(set(self.virtual.by_name), allowed)
+        if off is None:
+            return None
+        literals = tuple(_literal(g) for g in goal)
+
+        def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
+            o = sas.search(t, problem, literals, off, p, limit)
+            return self.solver(problem, p, limit) if o is None else o
+
+        return solve
 
     def _translate(self, stage: int, whole: Task, kept, p: Planner, limit: float | None):
         """The shared translation (engines/sas.py), recorded as a call of its own."""
