@@ -151,3 +151,25 @@ def test_a_negated_goal_makes_the_delete_virtual_action_of_use():
     assert any(n.startswith("semi_d_at") for n in names)
     names = {a.name for a in of_use(api.virtual(task).all, asked_for(task))}
     assert not any(n.startswith("semi_d_") for n in names)
+
+
+def test_an_atom_that_an_effect_condition_reads_keeps_both_virtual_actions():
+    """lit(T) is read only by a conditional effect: without a step that deletes it, the
+    effect could fire where it did not, so the virtual action that deletes it (full_d_lit:
+    no action deletes lit) stays of use; nothing reads not done(T), so the one that
+    deletes done does not."""
+    from va2pddl.virtual import asked_for, of_use
+
+    text = """
+static { thing(T). }
+dynamic { lit(T) : thing(T). done(T) : thing(T). }
+action { name: light(T). precondition: thing(T). effect: lit(T). }
+action { name: finish(T). precondition: thing(T). effect: (done(T) <- lit(T)). }
+init { thing(a). }
+goal { done(a). }
+"""
+    task = build(parse(text, "x.va"))
+    asked = asked_for(task)
+    assert ("lit", True) in asked and ("lit", False) in asked
+    kept = {(a.target.predicate, a.target.positive) for a in of_use(api.virtual(task).all, asked)}
+    assert kept == {("lit", True), ("lit", False), ("done", True)}

@@ -184,17 +184,19 @@ def disable(
 
 
 def asked_for(task: Task) -> frozenset[tuple[str, bool]]:
-    """The (predicate, polarity) pairs that some precondition, effect condition or goal
-    literal of `task` reads. A virtual action whose literal is none of them is never of use
-    to a plan: without it, every plan that took it is still a plan, and a cheaper one
-    (issue 13: "ground fewer virtual actions")."""
+    """The (predicate, polarity) pairs that some precondition or goal literal of `task`
+    reads, and both polarities of each predicate an effect condition reads. A virtual
+    action whose literal is none of them is never of use to a plan: without it, every plan
+    that took it is still a plan, and a cheaper one (issue 13: "ground fewer virtual
+    actions"). A condition takes both: without a step that deletes p, a conditional effect
+    on p may fire where it did not, and delete what a later step needs."""
     assert task.problem is not None
     asked = {(a.pred, pos) for g in task.problem.goal for a, pos in atoms_of(g)}
     for action in task.domain.actions:
         asked |= {(a.pred, pos) for a, pos in atoms_of(action.precondition)}
         for e in action.effects:
             if isinstance(e, When):
-                asked |= {(a.pred, pos) for a, pos in atoms_of(e.condition)}
+                asked |= {(a.pred, pos) for a, _ in atoms_of(e.condition) for pos in (True, False)}
     return frozenset(asked)
 
 
