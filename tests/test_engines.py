@@ -251,3 +251,16 @@ def test_symk_exit_12_is_a_proof_only_when_its_bound_reached_infinity(log, expec
     rule = PLANNERS["symk-opt"].proof_in_log
     assert _status(S.UNSOLVABLE_INCOMPLETELY, False, log, rule)[0] == expected
     assert _status(S.UNSOLVABLE_INCOMPLETELY, False, _SYMK_LOG)[0] == "unknown"  # no rule
+
+
+def test_the_shared_translation_of_fd_greedy_skips_the_reordering_and_engines_shows_it(runner):
+    """The one translation that the goal-list calls of a large task share (engines/sas.py)
+    takes the registry's shared_translate_options, shown by `va2pddl engines`."""
+    from va2pddl.cli import app
+    from va2pddl.engines.registry import SKIP_REORDERING
+
+    assert PLANNERS["fd-greedy"].shared_translate_options == (SKIP_REORDERING,)
+    r = runner.invoke(app, ["engines"])
+    assert r.exit_code == 0
+    line = next(ln for ln in r.output.splitlines() if ln.strip().startswith("fd-greedy:"))
+    assert f"shared translation: {SKIP_REORDERING}" in line
