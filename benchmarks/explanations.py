@@ -2,6 +2,7 @@
 leaves them as they were (issue 13: "no change in any explanation").
 
     python3 benchmarks/explanations.py --out NEW.json [--against OLD.json] [--max-size 100]
+        [--share]
 
 Each task is explained with the default configuration, in this process, one after the
 other; what is kept is the explanation's cause (the JSON report's `CAUSE_KEYS`: verdict,
@@ -58,6 +59,9 @@ def main() -> int:
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--against", type=Path)
     ap.add_argument("--max-size", type=int, default=100)
+    ap.add_argument(
+        "--share", action="store_true", help="share the translation on every task (--share)"
+    )
     a = ap.parse_args()
     found: dict[str, dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -67,7 +71,7 @@ def main() -> int:
         jobs += [(f"{d} + {p}", TEMPLATES / d, TEMPLATES / p) for d, p in TEMPLATE_PAIRS]
         for name, d, p in jobs:
             start = time.perf_counter()
-            e = api.explain(api.load(d, p), timeout=600)
+            e = api.explain(api.load(d, p), timeout=600, share=True if a.share else None)
             found[name] = cause(e)
             print(f"{name}: {e.status} ({time.perf_counter() - start:.1f} s)", flush=True)
     a.out.write_text(json.dumps(found, indent=1, sort_keys=True) + "\n")
