@@ -91,3 +91,27 @@ def test_a_literal_that_no_action_can_make_true_is_a_lack_of_action(tmp_path):
     assert (e.status, e.stage, e.confirmed) == ("lack_of_action", 3, True), e.text
     assert e.to_dict()["no_action_for"] == ["at(van,market)"]
     assert "no action makes at(van, market) true" in e.text
+
+
+def test_the_static_finding_is_the_same_whatever_pythons_hash_seed():
+    """The finding names the first grounding of the action that needs the atom; with the
+    facts in a set that was a different one from run to run (hash seeds 1 and 2 gave
+    openDoor(..., room4, room1) and openDoor(..., room1, room4) for Case 3)."""
+    import os
+    import subprocess
+    import sys
+
+    from .conftest import template
+
+    d, p = template("rooms-case3")
+    said = set()
+    for seed in ("1", "2"):
+        r = subprocess.run(
+            [sys.executable, "-m", "va2pddl.cli", "explain", str(d), str(p), "--repairs", "0"],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        )
+        line = next(ln for ln in r.stdout.splitlines() if "is needed for" in ln)
+        said.add(line)
+    assert len(said) == 1

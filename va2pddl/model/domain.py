@@ -107,11 +107,13 @@ class Problem:
     values: tuple[tuple[Atom, int], ...] = ()
 
 
-def facts_by_predicate(problem: Problem) -> dict[str, set[tuple[str, ...]]]:
-    """The initial facts as rows of object names, by predicate."""
-    out: dict[str, set[tuple[str, ...]]] = {}
+def facts_by_predicate(problem: Problem) -> dict[str, dict[tuple[str, ...], None]]:
+    """The initial facts as rows of object names, by predicate, in the order of the file
+    (a dict, not a set: the static check names the first grounding it finds, and a set's
+    order changes with Python's hash seed from one run to the next)."""
+    out: dict[str, dict[tuple[str, ...], None]] = {}
     for f in problem.init:
-        out.setdefault(f.pred, set()).add(tuple(str(a) for a in f.args))
+        out.setdefault(f.pred, {})[tuple(str(a) for a in f.args)] = None
     return out
 
 
