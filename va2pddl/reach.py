@@ -14,27 +14,21 @@ pruning where a pruned call finds no plan, so that no explanation is lost to it.
 from __future__ import annotations
 
 import re
-import subprocess
 import sys
 import tempfile
 import time
 from dataclasses import replace
-from importlib.resources import files
 from pathlib import Path
 
 from unified_planning.exceptions import UPException
 from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
-from .engines.up_inside import kill_group
+from .engines.sas import KEEP_VARIABLES, driver, run
 from .model import Task
 from .pddl.build import to_up
 
 _ATOM = re.compile(r"^Atom ([^(]+)\((.*)\)$")
-
-
-def translator() -> Path:
-    return Path(str(files("up_fast_downward").joinpath("downward/fast-downward.py")))
 
 
 def relaxed_reachable(
@@ -51,10 +45,10 @@ def relaxed_reachable(
         d, pr, sas = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output.sas"))
         d.write_text(writer.get_domain())
         pr.write_text(writer.get_problem())
-        cmd = [sys.executable, str(translator()), "--translate", "--sas-file", str(sas)]
-        cmd += [str(d), str(pr), "--translate-options", "--keep-unimportant-variables"]
+        cmd = [sys.executable, str(driver()), "--translate", "--sas-file", str(sas)]
+        cmd += [str(d), str(pr), "--translate-options", KEEP_VARIABLES]
         start = time.perf_counter()
-        ok = _run(cmd, timeout)
+        ok = run(cmd, timeout) == 0
         seconds = time.perf_counter() - start
         if not ok or not sas.exists():
             return None, seconds
@@ -71,18 +65,3 @@ def relaxed_reachable(
             continue  # the translator's own atoms (new-axiom@0)
         atoms.add(Atom(fluent.name, tuple(Const(a.name) for a in args)))
     return frozenset(atoms), seconds
-
-
-def _run(cmd: list[str], timeout: float | None) -> bool:
-    """Run the translator in its own process group; on a timeout or an interrupt the whole
-    group is killed, so no process is left behind."""
-    proc = subprocess.Popen(
-        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
-    )
-    try:
-        return proc.wait(timeout=timeout) == 0
-    except subprocess.TimeoutExpired:
-        return False
-    finally:
-        kill_group(proc)
-        proc.wait()

@@ -137,7 +137,7 @@ def translate(
         pr.write_text(writer.get_problem())
         cmd = [sys.executable, str(driver()), "--translate", "--sas-file", str(sas), str(d)]
         cmd += [str(pr), "--translate-options", KEEP_VARIABLES, *options]
-        code = _run(cmd, timeout, Path(tmp) / "log")
+        code = run(cmd, timeout, Path(tmp) / "log")
         seconds = time.perf_counter() - start
         if code is None:
             return Outcome("timeout", "", seconds=seconds, reason="the time limit was reached")
@@ -205,7 +205,7 @@ def search(
         cmd = [sys.executable, str(driver()), "--plan-file", str(plan), str(sas)]
         cmd += ["--search", config]
         searching = time.perf_counter()
-        code = _run(cmd, timeout, Path(tmp) / "log")
+        code = run(cmd, timeout, Path(tmp) / "log")
         inside = time.perf_counter() - searching
         log = (Path(tmp) / "log").read_text(errors="replace")
         steps = _plan(problem, t.writer, plan) if code == 0 and plan.exists() else None
@@ -233,10 +233,11 @@ def _plan(problem: Problem, writer: PDDLWriter, path: Path) -> SequentialPlan:
     return SequentialPlan(steps)
 
 
-def _run(cmd: list[str], timeout: float | None, log: Path) -> int | None:
-    """Run Fast Downward in its own process group, its output to `log`; None on a timeout.
-    On a timeout or an interrupt the whole group is killed."""
-    with open(log, "w") as out:
+def run(cmd: list[str], timeout: float | None, log: Path | None = None) -> int | None:
+    """Run Fast Downward in its own process group, its output to `log` (None: nowhere);
+    its exit code, None on a timeout. On a timeout or an interrupt the whole group is
+    killed, so no process is left behind."""
+    with open(log if log is not None else os.devnull, "w") as out:
         proc = subprocess.Popen(
             cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True, env=os.environ
         )

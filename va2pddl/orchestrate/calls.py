@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 from unified_planning.model import Problem as UPProblem
 
 from ..defaults import MAX_CHECKS, SHARE_ATOMS
-from ..dsl.syntax import Atom, Not
+from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import PLANNERS, Outcome, Planner, sas
 from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
@@ -48,8 +48,8 @@ class Attempt:
 
 
 def _literal(g: Atom | Not) -> sas.Literal:
-    atom, positive = (g.atom, False) if isinstance(g, Not) else (g, True)
-    return atom.pred, positive, tuple(str(a) for a in atom.args)
+    atom = atom_of(g)
+    return atom.pred, not isinstance(g, Not), tuple(str(a) for a in atom.args)
 
 
 def cost_aware() -> list[str]:
@@ -193,8 +193,7 @@ class Caller:
                 limit = self._remaining()
             if isinstance(t, Outcome):
                 return self.solver(problem, p, limit)
-            o = sas.search(t, problem, literals, {t.operator(g) for g in off}, p, limit)
-            return self.solver(problem, p, limit) if o is None else o
+            return self._searching(t, literals, {t.operator(g) for g in off})(problem, p, limit)
 
         return solve
 
@@ -231,7 +230,11 @@ class Caller:
         off = t.all_but(set(self.virtual.by_name), allowed)
         if off is None:
             return None
-        literals = tuple(_literal(g) for g in goal)
+        return self._searching(t, tuple(_literal(g) for g in goal), off)
+
+    def _searching(self, t: sas.Translated, literals, off: set[str]) -> Solver:
+        """A solver that searches `t` for `literals` without the operators `off`, and
+        takes `solver` where the goal is not in `t`."""
 
         def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
             o = sas.search(t, problem, literals, off, p, limit)
