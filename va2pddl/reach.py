@@ -1,8 +1,13 @@
 """relaxed_reachable(task) -> atoms: what the normal actions reach when deletes are ignored.
 
-Computed by Fast Downward's translator (its relaxed reachability analysis, the one that
-proves a goal unreachable before any search), run on the task with an empty goal and
-`--keep-unimportant-variables`, so that the SAS file lists every reachable dynamic atom.
+Computed by the relaxed model of Fast Downward's translator (the Datalog model with which it
+proves a goal unreachable before any search), in a process of its own
+(`engines/fd_model.py`), on the task with an empty goal: every fluent atom of that model.
+That is the delete relaxation exactly, and more than the SAS file of the whole translator
+lists, which drops the atoms that never change (true at the start and never deleted) and
+the values its domain transition graphs cannot reach. The whole translator also
+instantiates, encodes and simplifies every operator: on a 512-room corridor it took 91 s,
+the model alone 12 s and 0.5 GB (issue 13).
 
 Why (issue 4, "fast at scale"): a semi virtual action `X_e_s` for an atom s that normal
 actions reach anyway is a shortcut the heuristics love and the explanation rarely needs,
@@ -24,11 +29,11 @@ from unified_planning.exceptions import UPException
 from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
-from .engines.sas import KEEP_VARIABLES, driver, run
+from .engines.sas import run
 from .model import Task
 from .pddl.build import to_up
 
-_ATOM = re.compile(r"^Atom ([^(]+)\((.*)\)$")
+_ATOM = re.compile(r"^([^(]+)\((.*)\)$")
 
 
 def relaxed_reachable(
@@ -42,17 +47,16 @@ def relaxed_reachable(
     up_problem = to_up(empty_goal, task.domain.actions, name="reach")
     writer = PDDLWriter(up_problem)
     with tempfile.TemporaryDirectory(prefix="va2pddl-reach-") as tmp:
-        d, pr, sas = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output.sas"))
+        d, pr, out = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output"))
         d.write_text(writer.get_domain())
         pr.write_text(writer.get_problem())
-        cmd = [sys.executable, str(driver()), "--translate", "--sas-file", str(sas)]
-        cmd += [str(d), str(pr), "--translate-options", KEEP_VARIABLES]
+        cmd = [sys.executable, "-m", "va2pddl.engines.fd_model", str(d), str(pr), str(out)]
         start = time.perf_counter()
         ok = run(cmd, timeout) == 0
         seconds = time.perf_counter() - start
-        if not ok or not sas.exists():
+        if not ok or not out.exists():
             return None, seconds
-        lines = sas.read_text().splitlines()
+        lines = out.read_text().splitlines()
     atoms = set()
     for line in lines:
         m = _ATOM.match(line)
