@@ -264,3 +264,5 @@ def test_the_shared_translation_of_fd_greedy_skips_the_reordering_and_engines_sh
     assert r.exit_code == 0
     line = next(ln for ln in r.output.splitlines() if ln.strip().startswith("fd-greedy:"))
     assert f"shared translation: {SKIP_REORDERING}" in line
+    line = next(ln for ln in r.output.splitlines() if ln.strip().startswith("lama+blind:"))
+    assert "on a large task: fd-ff-first" in line

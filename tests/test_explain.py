@@ -11,6 +11,7 @@ import pytest
 
 from va2pddl import api
 from va2pddl.cli import app
+from va2pddl.orchestrate import calls
 
 from .conftest import load, template
 
@@ -92,10 +93,15 @@ def test_case3_static_precondition_is_card_key14(planner):
 def test_solvable_task_is_solved_at_stage_0_with_no_virtual_step(planner):
     e = _explain("rooms-solvable", planner)
     assert (e.status, e.stage) == ("solved", 0)
-    assert e.virtual_steps == () and len(e.plan) == 5 and len(e.calls) == 1
+    planned = [c for c in e.calls if c.purpose == "stage"]
+    assert e.virtual_steps == () and len(e.plan) == 5 and len(planned) == 1
     # the deciding call's planner: lama-first solves it in the fast mode under auto
     assert e.planner == ("fast-downward" if planner == ("fast", "auto") else planner[1])
-    assert e.calls[0].planner == e.planner
+    assert planned[0].planner == e.planner
+    # the fast mode's portfolio looks at the relaxed-reachable atoms first (to choose its
+    # planner); a planner named is used as it is
+    portfolio = planner == ("fast", "auto")
+    assert [c.purpose for c in e.calls] == ["reachability"] * portfolio + ["stage"]
 
 
 def test_explain_json_has_exactly_the_documented_keys(runner):
@@ -127,8 +133,8 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "repair_search",
         "alternatives",
     }
-    stages = [c["stage"] for c in data["calls"] if c["purpose"] != "repair"]
-    assert stages == [0, 1]
+    stages = [(c["stage"], c["purpose"]) for c in data["calls"] if c["purpose"] != "repair"]
+    assert stages == [(0, "reachability"), (0, "stage"), (1, "stage")]
     assert any(c["purpose"] == "repair" for c in data["calls"])
     assert set(data["calls"][0]) == {
         "stage",
@@ -139,9 +145,9 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "planner",
         "purpose",
     }
-    # stage 0's race names the member that proved it: which one is first varies
-    assert data["calls"][0]["planner"] in ("fast-downward", "fd-blind")
-    assert data["calls"][1]["planner"] == "fd-greedy"
+    # no door opens, so Case 1's goal is beyond the relaxation: stage 0 needs no planner
+    assert data["calls"][1]["planner"] == "relaxed-reachability"
+    assert data["calls"][2]["planner"] == "fd-greedy"
     assert (data["confirmed"], data["optimal"], data["minimal"]) == (True, False, True)
     assert data["virtual_steps"] == [
         {
@@ -162,3 +168,28 @@ def test_explain_progress_goes_to_stderr_and_markdown_to_a_file(tmp_path, runner
     assert "stage 0 (normal actions)" in result.stderr and "stage 0" not in result.stdout
     text = report.read_text()
     assert text.startswith("## va2pddl: layout problem") and "Ring:" in text
+
+
+@pytest.mark.parametrize("name, status", [("rooms-solvable", "solved"), ("rooms-oneway", "layout")])
+def test_a_large_task_s_stage_0_is_planned_by_fd_ff_first(monkeypatch, name, status):
+    """With the threshold lowered to 1 atom, the real planner of a large task's stage 0:
+    a plan, or a proof by search (the relaxation reaches the goal of rooms-oneway)."""
+    monkeypatch.setattr(calls, "SHARE_ATOMS", 1)
+    e = api.explain(load(name), share=False)
+    first = next(c for c in e.calls if c.purpose == "stage")
+    assert (first.stage, first.planner, e.status) == (0, "fd-ff-first", status)
+    assert first.status == ("solved" if status == "solved" else "unsolvable")
+    if status == "solved":
+        assert len(e.plan) == 5
+
+
+def test_a_goal_beyond_the_relaxation_is_proved_unreachable_before_any_planner():
+    """Case 2's goal is not reached even with deletes ignored (key34 lies behind its own
+    door): the relaxed model of the fast mode is stage 0's proof, and no planner is called
+    for it."""
+    e = api.explain(load("rooms-case2"), no_virtual=("robAt",))
+    assert [(c.stage, c.purpose, c.planner, c.status) for c in e.calls[:2]] == [
+        (0, "reachability", "", "done"),
+        (0, "stage", "relaxed-reachability", "unsolvable"),
+    ]
+    assert e.status == "layout" and e.confirmed

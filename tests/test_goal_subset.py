@@ -31,7 +31,12 @@ def test_one_goal_atom_with_no_plan_of_its_own_is_the_subset():
     assert e.goal_subset == ("at(Ball3,roomB)",)
     assert e.goal_list[0] == "at(Ball3,roomB)" and e.status == "layout"
     assert "the goal atom at(Ball3, roomB) alone has no plan" in e.text
-    assert {c.purpose for c in e.calls if c.stage == 0} == {"stage", "goal_subset", "repair"}
+    assert {c.purpose for c in e.calls if c.stage == 0} == {
+        "reachability",
+        "stage",
+        "goal_subset",
+        "repair",
+    }
 
 
 def test_atoms_that_only_fail_together_are_named_together(tmp_path):

@@ -15,6 +15,7 @@ from va2pddl.engines import PLANNERS, Outcome, Step
 from va2pddl.engines.solve import _valid
 from va2pddl.errors import PlannerChoiceError
 from va2pddl.orchestrate import stages
+from va2pddl.reach import Relaxed
 from va2pddl.virtual import ALLOWED_PREFIX, DISABLED_PREFIX, disable
 
 from .conftest import load
@@ -306,14 +307,16 @@ def test_conditional_effect_and_disjunctive_requirement_yield_a_lack_of_action(p
     assert {s.action for s in e.plan} == {"full_e_inRoom", "moveTo", "wave"}
 
 
+def _reaching(monkeypatch, atoms: frozenset[Atom], goal: bool = True) -> None:
+    """reach.py answers with these atoms (and whether the goal is reached), unasked."""
+    found = Relaxed(atoms, goal)
+    monkeypatch.setattr(orch.calls, "relaxed_model", lambda task, limit: (found, 0.1))
+
+
 def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypatch):
     """Fast mode: the semi virtual actions of relaxed-reachable atoms are off in the first
     try; if that try finds no plan, the same goal is planned again with all of them."""
-    monkeypatch.setattr(
-        orch.calls,
-        "relaxed_reachable",
-        lambda task, limit: (frozenset([atom("robAt(room4)")]), 0.1),
-    )
+    _reaching(monkeypatch, frozenset([atom("robAt(room4)")]))
     # the last plan came from a pruned call, so it is minimised (its one step is needed)
     r, fake = run("rooms-case2", [NO, NO, plan(*TO_5), plan(*TO_4), NO], prune=True)
     assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
@@ -334,7 +337,7 @@ def test_pruning_switches_off_semi_virtual_actions_only(monkeypatch):
     """A full X_e_s may have a relaxed-reachable s (true at the start, deleted by an action,
     added by none); it must stay on."""
     reach = frozenset([atom("doorStatus(door01,closed)"), atom("robAt(room1)")])
-    monkeypatch.setattr(orch.calls, "relaxed_reachable", lambda task, limit: (reach, 0.1))
+    _reaching(monkeypatch, reach)
     c, _ = caller("rooms-case1", [], prune=True)
     task, actions = c._pruned_base(2)
     guarded = {p.name for p in task.domain.predicates if p.name.startswith(DISABLED_PREFIX)}
@@ -353,11 +356,7 @@ def test_stage_0_may_take_another_planner():
 def test_an_optimal_plan_of_a_pruned_call_is_not_taken_for_optimal(monkeypatch):
     """A semi step switched off by the pruning might have been cheaper than the full step
     the pruned plan takes, so the plan is re-checked as a greedy one would be."""
-    monkeypatch.setattr(
-        orch.calls,
-        "relaxed_reachable",
-        lambda task, limit: (frozenset([atom("robAt(room2)")]), 0.1),
-    )
+    _reaching(monkeypatch, frozenset([atom("robAt(room2)")]))
     r, fake = run(
         "rooms-case1",
         [NO, NO, plan("semi_e_handStatus(hand1, full)", *CASE1), NO, NO, plan(*CASE1)],
@@ -367,3 +366,52 @@ def test_an_optimal_plan_of_a_pruned_call_is_not_taken_for_optimal(monkeypatch):
         "reachability", "stage", "recheck", "recheck", "minimise"
     ]  # fmt: skip
     assert r.verdict == "lack_of_action_and_layout" and r.optimal is False and r.minimal
+
+
+SOLVABLE_PLAN = (
+    "pickup(key12, hand1, table0, room0)",
+    "moveTo(room1, room0, door01)",
+    "openDoor(door12, hand1, key12, room1, room2)",
+    "moveTo(room2, room1, door12)",
+    "moveTo(room5, room2, door25)",
+)
+
+
+@pytest.mark.parametrize("reachable, expected", [(3, "lama+blind"), (60_000, "fd-ff-first")])
+def test_stage_0_of_a_large_task_takes_the_registry_s_large_planner(
+    monkeypatch, reachable, expected
+):
+    """lama-first's landmarks did not finish on a 512-room corridor (10.6 GB after 3.5 min),
+    so at or above SHARE_ATOMS relaxed-reachable atoms stage 0 plans without them; the atoms
+    are found once, before stage 0, and that is recorded first."""
+    reach = frozenset(atom(f"robAt(room{i})") for i in range(reachable))
+    _reaching(monkeypatch, reach)
+    c, _ = caller("rooms-solvable", [plan(*SOLVABLE_PLAN)], planner="fd-greedy", prune=True)
+    c.first = PLANNERS["lama+blind"]
+    r = orch.orchestrate(c)
+    assert (r.verdict, [(x.purpose, x.planner) for x in r.calls]) == (
+        "solved",
+        [("reachability", ""), ("stage", expected)],
+    )
+    assert c.first_planner().name == expected
+
+
+def test_without_pruning_stage_0_keeps_its_planner(monkeypatch):
+    monkeypatch.setattr(orch.calls, "relaxed_model", lambda *a: pytest.fail("computed"))
+    c, _ = caller("rooms-solvable", [plan(*SOLVABLE_PLAN)], planner="fd-greedy")
+    c.first = PLANNERS["lama+blind"]
+    assert [x.planner for x in orch.orchestrate(c).calls] == ["lama+blind"]
+
+
+def test_a_goal_the_relaxed_model_does_not_reach_is_stage_0_s_proof(monkeypatch):
+    """The fast mode's relaxed model, computed before stage 0, proves "no plan" where it
+    does not reach the goal: no planner is called for stage 0."""
+    _reaching(monkeypatch, frozenset([atom("robAt(room1)")]), goal=False)
+    c, fake = caller("rooms-case2", [plan(*TO_5), plan(*TO_4), NO], planner="fd-greedy")
+    c.first, c.prune = PLANNERS["lama+blind"], True
+    r = orch.orchestrate(c)
+    assert [(x.stage, x.purpose, x.planner, x.status) for x in r.calls[:2]] == [
+        (0, "reachability", "", "done"),
+        (0, "stage", "relaxed-reachability", "unsolvable"),
+    ]
+    assert all(x.stage == 2 for x in r.calls[2:]) and r.verdict == "layout"

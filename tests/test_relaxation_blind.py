@@ -41,7 +41,8 @@ def test_the_relaxation_reaches_the_goal(name):
 def test_a_search_proves_no_plan_and_the_layout_is_named(name, run):
     mode, planner = run
     e = api.explain(load(name), planner, mode=mode)
-    assert e.calls[0].status == "unsolvable" and e.calls[0].stage == 0
+    first = next(c for c in e.calls if c.purpose == "stage")
+    assert first.status == "unsolvable" and first.stage == 0
     assert (e.status, e.stage, e.ring) == ("layout", 2, None)
     assert e.goal_list[-1] in REACHED_ALONE[name]
     assert "can be reached with the normal actions alone" in e.text

@@ -171,7 +171,7 @@ def explain(
     run = orchestrate(caller)
     # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans
     # decide (lama-first): a plan is all a check needs, and one process leaves a core free
-    verifier = first or p
+    verifier = caller.first_planner()
     if verifier.members:
         verifier = PLANNERS[verifier.members[0]]
     others = find_alternatives(caller, run, alternatives) if alternatives > 1 else []

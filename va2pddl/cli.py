@@ -547,6 +547,8 @@ def engines_cmd(
         if p.shared_translate_options:
             options = " ".join(p.shared_translate_options)
             translate += f" [shared translation: {options}]"
+        if p.large:
+            translate += f" [on a large task: {p.large}]"
         line = f"  {p.name}: {p.note}{translate}" + ("" if p.verified else " (unverified)")
         out.print(escape(line))
     out.print(

@@ -2,7 +2,7 @@
 
 Computed by the relaxed model of Fast Downward's translator (the Datalog model with which it
 proves a goal unreachable before any search), in a process of its own
-(`engines/fd_model.py`), on the task with an empty goal: every fluent atom of that model.
+(`engines/fd_model.py`): every fluent atom of that model, and whether it reaches the goal.
 That is the delete relaxation exactly, and more than the SAS file of the whole translator
 lists, which drops the atoms that never change (true at the start and never deleted) and
 the values its domain transition graphs cannot reach. The whole translator also
@@ -18,11 +18,12 @@ pruning where a pruned call finds no plan, so that no explanation is lost to it.
 
 from __future__ import annotations
 
+import json
 import re
 import sys
 import tempfile
 import time
-from dataclasses import replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from unified_planning.exceptions import UPException
@@ -36,16 +37,19 @@ from .pddl.build import to_up
 _ATOM = re.compile(r"^([^(]+)\((.*)\)$")
 
 
-def relaxed_reachable(
-    task: Task, timeout: float | None = None
-) -> tuple[frozenset[Atom] | None, float]:
-    """The dynamic atoms reachable in the delete relaxation (None if the translator failed
-    or ran out of time: then nothing is pruned), and the seconds the translator took."""
+@dataclass(frozen=True)
+class Relaxed:
+    """What the delete relaxation reaches from the start with the normal actions."""
+
+    atoms: frozenset[Atom]  # the dynamic atoms
+    goal_reachable: bool  # the task's goal; False is a proof that no plan exists
+
+
+def relaxed_model(task: Task, timeout: float | None = None) -> tuple[Relaxed | None, float]:
+    """The relaxed model of the task (None if it was not computed within `timeout`, or
+    failed: then nothing is pruned), and the seconds it took."""
     assert task.problem is not None
-    p = task.problem
-    empty_goal = Task(task.domain, replace(p, goal=()))
-    up_problem = to_up(empty_goal, task.domain.actions, name="reach")
-    writer = PDDLWriter(up_problem)
+    writer = PDDLWriter(to_up(task, task.domain.actions, name="reach"))
     with tempfile.TemporaryDirectory(prefix="va2pddl-reach-") as tmp:
         d, pr, out = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output"))
         d.write_text(writer.get_domain())
@@ -56,10 +60,10 @@ def relaxed_reachable(
         seconds = time.perf_counter() - start
         if not ok or not out.exists():
             return None, seconds
-        lines = out.read_text().splitlines()
+        found = json.loads(out.read_text())
     atoms = set()
-    for line in lines:
-        m = _ATOM.match(line)
+    for text in found["atoms"]:
+        m = _ATOM.match(text)
         if m is None:
             continue
         try:
@@ -68,4 +72,12 @@ def relaxed_reachable(
         except UPException:
             continue  # the translator's own atoms (new-axiom@0)
         atoms.add(Atom(fluent.name, tuple(Const(a.name) for a in args)))
-    return frozenset(atoms), seconds
+    return Relaxed(frozenset(atoms), bool(found["goal_reachable"])), seconds
+
+
+def relaxed_reachable(
+    task: Task, timeout: float | None = None
+) -> tuple[frozenset[Atom] | None, float]:
+    """The dynamic atoms of `relaxed_model` (None where it found none)."""
+    found, seconds = relaxed_model(task, timeout)
+    return (None if found is None else found.atoms), seconds

@@ -1,23 +1,26 @@
 """The relaxed model of Fast Downward's translator, alone: `python -m va2pddl.engines.fd_model
-DOMAIN PROBLEM OUT` writes to OUT the fluent atoms that the delete relaxation reaches, one
-`pred(a, b)` a line, in the translator's PDDL names.
+DOMAIN PROBLEM OUT` writes to OUT, as JSON, the fluent atoms that the delete relaxation
+reaches (`pred(a, b)`, in the translator's PDDL names) and whether it reaches the goal.
 
 It runs the translator's own steps (`fast_downward.translate`, the translator package that
 up-fast-downward depends on) up to the Datalog model that decides relaxed reachability,
 and stops there: on a 512-room corridor that is 12 s and 0.5 GB, where the whole
 translator, which also instantiates, encodes and simplifies every operator, takes 91 s
-(and 2.2 GB on the solvable twin). reach.py runs it in a process of its own, so that a
-time limit can kill it.
+(and 2.2 GB on the solvable twin). A goal that the model does not reach is the proof of no
+plan that the translator gives before any search. reach.py runs it in a process of its
+own, so that a time limit can kill it.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import json
 import sys
 
 
-def fluent_atoms(domain: str, problem: str) -> list[str]:
+def relaxed(domain: str, problem: str) -> dict:
+    """{"goal_reachable": bool, "atoms": [...]}: the model's fluent atoms, sorted."""
     from fast_downward.translate import (  # the translator's modules, as its main() runs them
         build_model,
         instantiate,
@@ -33,14 +36,17 @@ def fluent_atoms(domain: str, problem: str) -> list[str]:
         normalize.normalize(task)
         model = build_model.compute_model(pddl_to_prolog.translate(task))
         facts = instantiate.get_fluent_facts(task, model)
-    return sorted(f"{f.predicate}({', '.join(f.args)})" for f in facts)
+    atoms = sorted(f"{f.predicate}({', '.join(f.args)})" for f in facts)
+    # the translator's own test of the goal (instantiate.instantiate)
+    goal = any(atom.predicate == "@goal-reachable" for atom in model)
+    return {"goal_reachable": goal, "atoms": atoms}
 
 
 def main(argv: list[str]) -> int:
     domain, problem, out = argv
-    atoms = fluent_atoms(domain, problem)
+    found = relaxed(domain, problem)
     with open(out, "w") as f:
-        f.writelines(a + "\n" for a in atoms)
+        json.dump(found, f)
     return 0
 
 

@@ -58,6 +58,9 @@ class Planner:
     # A portfolio: these planners side by side, one process each; the first one's plan or
     # any one's proof wins, and the others are killed (engines.solve.race)
     members: tuple[str, ...] = ()
+    # The planner that takes this one's place at stage 0 of the fast mode where pruning
+    # finds at least defaults.SHARE_ATOMS relaxed-reachable atoms (orchestrate/calls.py)
+    large: str | None = None
 
     @property
     def uses_costs(self) -> bool:
@@ -116,6 +119,21 @@ PLANNERS: dict[str, Planner] = {
             translate_options=(SKIP_REORDERING,),
         ),
         Planner(
+            "fd-ff-first",
+            "fast-downward",
+            (
+                (
+                    "fast_downward_search_config",
+                    "let(hff,eval_modify_costs(ff(),cost_type=one),"
+                    "lazy_greedy([hff],preferred=[hff],cost_type=one,reopen_closed=false))",
+                ),
+            ),
+            supports=_ALL - {"action_costs"},
+            note="lama-first without its landmarks: greedy best-first with h^FF and preferred "
+            "operators, ignoring action costs; the plan finder of stage 0 on a large task",
+            translate_options=(SKIP_REORDERING,),
+        ),
+        Planner(
             "fd-blind",
             "fast-downward",
             (("fast_downward_search_config", "astar(blind())"),),
@@ -140,6 +158,7 @@ PLANNERS: dict[str, Planner] = {
             note="stage 0 of the fast mode: lama-first (finds the plan) beside fd-blind "
             "(proves no plan), one process each; lama-first's plan or the first proof wins",
             members=("fast-downward", "fd-blind"),
+            large="fd-ff-first",
         ),
         Planner(
             "enhsp",
@@ -198,4 +217,5 @@ def describe(p: Planner, java: bool, found_by_up: bool = False) -> dict:
         "verified": p.verified,
         "translate_options": list(p.translate_options),
         "shared_translate_options": list(p.shared_translate_options),
+        "large": p.large,
     }

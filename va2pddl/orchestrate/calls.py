@@ -18,7 +18,7 @@ from ..engines import PLANNERS, Outcome, Planner, sas
 from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
 from ..pddl.build import to_up
-from ..reach import relaxed_reachable
+from ..reach import Relaxed, relaxed_model
 from ..virtual import (
     Ground,
     VirtualSet,
@@ -36,6 +36,8 @@ Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
 REACHABILITY = "(relaxed reachability)"
 #: the goal recorded for the translation that the goal-list calls share (engines/sas.py)
 TRANSLATION = "(shared translation)"
+#: the planner recorded for stage 0's answer from the relaxed model (no planner call)
+RELAXATION = "relaxed-reachability"
 
 
 @dataclass(frozen=True)
@@ -83,6 +85,7 @@ class Caller:
     _pruned: tuple[Task, tuple[Action, ...]] | None = None
     _translated: dict = field(default_factory=dict)
     _reachable: int = 0  # atoms that pruning found reachable
+    _reached: tuple[Relaxed | None] | None = None  # reach.py's answer, once known
 
     # -- what a stage asks for ---------------------------------------------------------
 
@@ -164,6 +167,16 @@ class Caller:
         )
         return outcome
 
+    def first_planner(self) -> Planner:
+        """Stage 0's planner: `first` (else `planner`), or the registry's `large` one in its
+        place where pruning is on and finds at least SHARE_ATOMS reachable atoms; the
+        relaxed reachability is then computed before stage 0, once for the run."""
+        first = self.first or self.planner
+        if first.large is None or not self.prune:
+            return first
+        self._reach(0)
+        return PLANNERS[first.large] if self._reachable >= SHARE_ATOMS else first
+
     # -- helpers -----------------------------------------------------------------------
 
     def _shared(self, stage: int, kinds, goal: Goal, base: Task, virtual) -> Solver | None:
@@ -199,7 +212,7 @@ class Caller:
 
     def _planner(self, stage: int) -> Planner:
         if stage == 0:
-            return self.first or self.planner
+            return self.first_planner()
         if not self.planner.uses_costs:
             raise PlannerChoiceError(
                 f"stage 0 found no plan, and planner {self.planner.name} ignores action "
@@ -261,24 +274,48 @@ class Caller:
         stay: a full X_e_s may have a reachable s (true at the start, deleted by an action,
         added by none), and without it a stage-2 call could answer differently."""
         if self._pruned is None:
-            start = time.perf_counter()
-            reach, inside = relaxed_reachable(self.task, self._remaining())
-            seconds = round(time.perf_counter() - start, 3)
-            self.calls.append(
-                Call(stage, REACHABILITY, "done", seconds, round(inside, 3), "", "reachability")
-            )
+            reach = self._reach(stage)
             if reach is None:
                 self._pruned = (self.task, self.virtual.all)
             else:
-                self._reachable = len(reach)
                 atoms = tuple(sorted(reach, key=str))
                 task, semi = disable(self.task, self.virtual.semi, atoms)
                 full = tuple(a for a in self.virtual.all if a.kind == FULL)
                 self._pruned = (task, full + semi)
-                self.progress(
-                    f"  pruning: {len(reach)} atoms are reachable without virtual actions"
-                )
         return self._pruned
+
+    def relaxed_proof(self, goal: Goal) -> Outcome | None:
+        """Stage 0's answer without a planner where the relaxed model, computed before stage
+        0 to choose its planner (`first_planner`), does not reach the task's goal: the proof
+        of no plan that Fast Downward's translator gives before any search."""
+        self.first_planner()
+        found = self._reached[0] if self._reached is not None else None
+        assert self.task.problem is not None
+        if found is None or found.goal_reachable or goal != self.task.problem.goal:
+            return None
+        why = "the goal is not reached even with every delete ignored (relaxed reachability)"
+        o = Outcome("unsolvable", RELAXATION, reason=why)
+        self.calls.append(Call(0, show_goal(goal), o.status, 0.0, 0.0, RELAXATION, "stage"))
+        self.progress(f"  planning for {show_goal(goal)}: no plan, {why}")
+        return o
+
+    def _reach(self, stage: int) -> frozenset[Atom] | None:
+        """The relaxed-reachable atoms (reach.py), computed once for the run and recorded as
+        a call of its own; None where they were not found (then nothing is pruned)."""
+        if self._reached is None:
+            start = time.perf_counter()
+            found, inside = relaxed_model(self.task, self._remaining())
+            seconds = round(time.perf_counter() - start, 3)
+            self.calls.append(
+                Call(stage, REACHABILITY, "done", seconds, round(inside, 3), "", "reachability")
+            )
+            self._reached = (found,)
+            if found is not None:
+                self._reachable = len(found.atoms)
+                reached = f"{len(found.atoms)} atoms are reachable without virtual actions"
+                self.progress(f"  relaxed reachability: {reached}")
+        found = self._reached[0]
+        return None if found is None else found.atoms
 
     def total_left(self) -> float | None:
         """Seconds left of the run's total time limit (None: no limit)."""

@@ -52,7 +52,7 @@ class Stage:
 def normal(c: Caller, found: Found) -> Run | Found:
     """Stage 0: one call for the goal G with the normal actions."""
     goal = _goal(c, found)
-    o = c.attempt(0, (), goal, disable_goal=False).outcome
+    o = c.relaxed_proof(goal) or c.attempt(0, (), goal, disable_goal=False).outcome
     if o.status == "unsolvable":
         return replace(found, goal_list=(goal,), goal=goal)
     if o.status != "solved":
