@@ -8,6 +8,7 @@ from rich.markup import escape
 
 from ..explain import Explanation, PlanStep
 from ..model import NORMAL
+from ..orchestrate.calls import RELAXATION
 from ..repair.changes import describe
 from .graph import needs_svg
 
@@ -41,7 +42,14 @@ def as_text(e: Explanation) -> str:
     for i, alt in enumerate(e.alternatives, 2):
         lines.append(f"[bold]cause {i}: {TITLES[alt.status]}[/] (stage {alt.stage})")
         lines += [f"  {escape(line)}" for line in alt.text.splitlines()]
-    calls = [c for x in (e, *e.alternatives) for c in x.calls]
+    # planner calls only: not the relaxed reachability, the shared translation, or stage
+    # 0's answer from the relaxed model
+    calls = [
+        c
+        for x in (e, *e.alternatives)
+        for c in x.calls
+        if c.purpose not in ("reachability", "translation") and c.planner != RELAXATION
+    ]
     checks = sum(c.purpose in ("minimise", "recheck", "confirm") for c in calls)
     repairs = sum(c.purpose == "repair" for c in calls)
     lines.append(
