@@ -5,9 +5,10 @@ with `--keep-unimportant-variables`, whose SAS file's atoms reach.py read before
     python3 benchmarks/reach_time.py --rooms 64 128 256 512 \
         --real ../shared/benchmarks/unsolvable --out benchmarks/corridor/reach-time.json
 
-Per task: each way's wall seconds and atom count, and the atoms that only the model has
-(the SAS file leaves out the atoms that never change, and values its domain transition
-graphs cannot reach). The model must have every atom that the SAS file has; the exit code
+Per task: each way's wall seconds (both with the writing of the PDDL files) and atom
+count, and the atoms that only the model has (the SAS file leaves out the atoms that never
+change, and values its domain transition graphs cannot reach). The model must have every
+atom that the SAS file has; the exit code
 is 1 where it does not.
 """
 
@@ -24,11 +25,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from unified_planning.io import PDDLWriter
+from unified_planning.exceptions import UPException
 
 from va2pddl import api
 from va2pddl.bench.worlds import corridor_world
-from va2pddl.engines.sas import KEEP_VARIABLES, driver, run
+from va2pddl.engines import sas
 from va2pddl.model import Task
 from va2pddl.pddl.build import to_up
 from va2pddl.reach import relaxed_reachable
@@ -38,31 +39,24 @@ _ATOM = re.compile(r"^Atom (.*)$")
 
 
 def translator_atoms(task: Task) -> tuple[set[str], float]:
-    """The dynamic atoms of the whole translator's SAS file, in the model's spelling."""
+    """The dynamic atoms of the whole translator's SAS file (`engines/sas.py`, which keeps
+    every variable), in the DSL's names."""
     assert task.problem is not None
     empty = Task(task.domain, replace(task.problem, goal=()))
-    w = PDDLWriter(to_up(empty, task.domain.actions, name="reach"))
-    with tempfile.TemporaryDirectory() as tmp:
-        d, pr, sas = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output.sas"))
-        d.write_text(w.get_domain())
-        pr.write_text(w.get_problem())
-        cmd = [sys.executable, str(driver()), "--translate", "--sas-file", str(sas)]
-        cmd += [str(d), str(pr), "--translate-options", KEEP_VARIABLES]
-        start = time.perf_counter()
-        code = run(cmd, None)
-        seconds = time.perf_counter() - start
-        assert code == 0, f"translator exit code {code}"
-        lines = sas.read_text().splitlines()
+    t = sas.translate(to_up(empty, task.domain.actions, name="reach"), (), None)
+    assert isinstance(t, sas.Translated), t
     found = set()
-    for m in filter(None, map(_ATOM.match, lines)):
+    for m in filter(None, map(_ATOM.match, t.values)):
         pred, _, args = m.group(1).partition("(")
         try:
-            names = [w.get_item_named(pred).name]
-            names += [w.get_item_named(x.strip()).name for x in args.rstrip(")").split(",") if x]
-        except Exception:  # the translator's own atoms (new-axiom@0)
+            names = [t.writer.get_item_named(pred).name]
+            names += [
+                t.writer.get_item_named(x.strip()).name for x in args.rstrip(")").split(",") if x
+            ]
+        except UPException:  # the translator's own atoms (new-axiom@0)
             continue
         found.add(f"{names[0]}({','.join(names[1:])})")
-    return found, seconds
+    return found, t.seconds
 
 
 def measure(name: str, task: Task) -> dict:

@@ -19,7 +19,6 @@ pruning where a pruned call finds no plan, so that no explanation is lost to it.
 from __future__ import annotations
 
 import json
-import re
 import sys
 import tempfile
 import time
@@ -33,8 +32,6 @@ from .dsl.syntax import Atom, Const
 from .engines.sas import run
 from .model import Task
 from .pddl.build import to_up
-
-_ATOM = re.compile(r"^([^(]+)\((.*)\)$")
 
 
 @dataclass(frozen=True)
@@ -62,13 +59,10 @@ def relaxed_model(task: Task, timeout: float | None = None) -> tuple[Relaxed | N
             return None, seconds
         found = json.loads(out.read_text())
     atoms = set()
-    for text in found["atoms"]:
-        m = _ATOM.match(text)
-        if m is None:
-            continue
+    for pred, *names in found["atoms"]:
         try:
-            fluent = writer.get_item_named(m.group(1))
-            args = [writer.get_item_named(a.strip()) for a in m.group(2).split(",") if a.strip()]
+            fluent = writer.get_item_named(pred)
+            args = [writer.get_item_named(a) for a in names]
         except UPException:
             continue  # the translator's own atoms (new-axiom@0)
         atoms.add(Atom(fluent.name, tuple(Const(a.name) for a in args)))

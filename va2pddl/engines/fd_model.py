@@ -1,6 +1,6 @@
 """The relaxed model of Fast Downward's translator, alone: `python -m va2pddl.engines.fd_model
 DOMAIN PROBLEM OUT` writes to OUT, as JSON, the fluent atoms that the delete relaxation
-reaches (`pred(a, b)`, in the translator's PDDL names) and whether it reaches the goal.
+reaches (`[pred, a, b]`, in the translator's PDDL names) and whether it reaches the goal.
 
 It runs the translator's own steps (`fast_downward.translate`, the translator package that
 up-fast-downward depends on) up to the Datalog model that decides relaxed reachability,
@@ -20,7 +20,8 @@ import sys
 
 
 def relaxed(domain: str, problem: str) -> dict:
-    """{"goal_reachable": bool, "atoms": [...]}: the model's fluent atoms, sorted."""
+    """{"goal_reachable": bool, "atoms": [[pred, arg, ...], ...]}: the model's fluent
+    atoms, sorted."""
     from fast_downward.translate import (  # the translator's modules, as its main() runs them
         build_model,
         instantiate,
@@ -36,7 +37,7 @@ def relaxed(domain: str, problem: str) -> dict:
         normalize.normalize(task)
         model = build_model.compute_model(pddl_to_prolog.translate(task))
         facts = instantiate.get_fluent_facts(task, model)
-    atoms = sorted(f"{f.predicate}({', '.join(f.args)})" for f in facts)
+    atoms = sorted([f.predicate, *f.args] for f in facts)
     # the translator's own test of the goal (instantiate.instantiate)
     goal = any(atom.predicate == "@goal-reachable" for atom in model)
     return {"goal_reachable": goal, "atoms": atoms}

@@ -84,7 +84,6 @@ class Caller:
     _start: float = field(default_factory=time.perf_counter)
     _pruned: tuple[Task, tuple[Action, ...]] | None = None
     _translated: dict = field(default_factory=dict)
-    _reachable: int = 0  # atoms that pruning found reachable
     _reached: tuple[Relaxed | None] | None = None  # reach.py's answer, once known
 
     # -- what a stage asks for ---------------------------------------------------------
@@ -289,7 +288,7 @@ class Caller:
         0 to choose its planner (`first_planner`), does not reach the task's goal: the proof
         of no plan that Fast Downward's translator gives before any search."""
         self.first_planner()
-        found = self._reached[0] if self._reached is not None else None
+        found = self._relaxed
         assert self.task.problem is not None
         if found is None or found.goal_reachable or goal != self.task.problem.goal:
             return None
@@ -311,11 +310,19 @@ class Caller:
             )
             self._reached = (found,)
             if found is not None:
-                self._reachable = len(found.atoms)
                 reached = f"{len(found.atoms)} atoms are reachable without virtual actions"
                 self.progress(f"  relaxed reachability: {reached}")
-        found = self._reached[0]
-        return None if found is None else found.atoms
+        return None if self._relaxed is None else self._relaxed.atoms
+
+    @property
+    def _relaxed(self) -> Relaxed | None:
+        """reach.py's answer (None: not computed, or not found)."""
+        return self._reached[0] if self._reached is not None else None
+
+    @property
+    def _reachable(self) -> int:
+        """The atoms that the relaxed reachability found (0: not computed, or none)."""
+        return 0 if self._relaxed is None else len(self._relaxed.atoms)
 
     def total_left(self) -> float | None:
         """Seconds left of the run's total time limit (None: no limit)."""
