@@ -22,7 +22,7 @@ from itertools import product
 
 from .dsl.syntax import And, Atom, Const, Not, Var, conjuncts, dnf
 from .model import FULL, SEMI, Action, Predicate, Task, facts_by_predicate
-from .virtual import UNPRODUCED_PREFIX, VirtualSet
+from .virtual import UNPRODUCED_PREFIX, VirtualSet, admitted
 
 #: ground atoms one schema may enumerate at most; past it, the schema stays as it is
 MAX_ATOMS = 200_000
@@ -58,26 +58,6 @@ def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
     return new, VirtualSet(tuple(full), tuple(semi), vset.c, vset.n)
 
 
-def _extent(atom_args, pre, statics, facts, objects) -> list[set[str]]:
-    """For each argument of an effect, the objects the action admits there by their kind.
-
-    A constant admits every object: constants in effects are values (`opened`, `empty`),
-    and the question is which *kinds* of object an action serves; so the rooms world keeps
-    the paper's classification (and its speed), while a drive for vans only is found.
-    """
-    out = []
-    for t in atom_args:
-        if isinstance(t, Const):
-            out.append(set(objects))
-            continue
-        admitted = set(objects)
-        for c in pre:
-            if isinstance(c, Atom) and c.pred in statics and c.args == (t,):
-                admitted &= {row[0] for row in facts.get(c.pred, ())}
-        out.append(admitted)
-    return out
-
-
 def _unproduced(task: Task, facts, v: Action) -> list[tuple[str, ...]]:
     """The groundings of v's target that its requirement allows and no action adds."""
     assert v.target is not None
@@ -91,9 +71,9 @@ def _unproduced(task: Task, facts, v: Action) -> list[tuple[str, ...]]:
         for atom, pos in a.literal_effects():
             if atom.pred == pred and pos == positive:
                 for case in cases:  # some case of the precondition admits it
-                    producers.append(_extent(atom.args, case, statics, facts, objects))
+                    producers.append(admitted(atom.args, case, statics, facts, objects))
     # the atoms the virtual action's requirement allows (its unary statics), as a product
-    required = _extent(
+    required = admitted(
         tuple(Var(p) for p in v.params), tuple(conjuncts(v.precondition)), statics, facts, objects
     )
     size = 1

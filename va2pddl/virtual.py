@@ -6,10 +6,11 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from functools import cached_property
+from itertools import product
 
 from .dsl.syntax import Add, And, Atom, Const, Del, Not, Var, When, atoms_of, conjuncts
 from .errors import Va2pddlError
-from .model import FULL, SEMI, Action, Domain, Predicate, Target, Task
+from .model import FULL, SEMI, Action, Domain, Predicate, Target, Task, facts_by_predicate
 
 #: the step bound N when --max-steps is not given: max(MIN_STEPS, STEPS_PER_OBJECT * objects)
 MIN_STEPS = 100
@@ -21,7 +22,9 @@ DISABLED_PREFIX = "va_disabled_"
 ALLOWED_PREFIX = "va_allowed_"
 #: prefix of the static predicate of the ground atoms no ground action adds (ground_kinds.py)
 UNPRODUCED_PREFIX = "va_unproduced_"
-RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX)
+#: prefix of the static predicate of the groundings the relaxation does not reach (`prune`)
+UNREACHED_PREFIX = "va_unreached_"
+RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX, UNREACHED_PREFIX)
 
 #: a ground virtual action: its name and arguments
 Ground = tuple[str, tuple[str, ...]]
@@ -181,6 +184,67 @@ def disable(
     if not facts:
         return task, virtual
     return _guard(task, virtual, DISABLED_PREFIX, set(facts), facts, negated=True)
+
+
+def prune(
+    task: Task, semi: tuple[Action, ...], reached: Iterable[Atom]
+) -> tuple[Task, tuple[Action, ...]]:
+    """Switch off the groundings of the semi `X_e_s` whose s is relaxed-reachable (the fast
+    mode's pruning, reach.py), each schema by whichever guard takes fewer facts:
+    `disable`'s `not va_disabled_<name>(params)`, a fact per reachable atom, or
+    `va_unreached_<name>(params)`, a fact per grounding that the requirement's kinds admit
+    (`admitted`) and the relaxation does not reach. The two switch off the same ground
+    actions, since the requirement stays in the precondition, so the ground task is the
+    same; the second keeps a large task small: at 512 corridor rooms, 511 facts for
+    `semi_e_isPlaced` instead of 261,633 (issue 13)."""
+    assert task.problem is not None
+    statics = {p.name for p in task.domain.predicates if p.static}
+    facts = facts_by_predicate(task.problem)
+    rows: dict[str, set[tuple[str, ...]]] = {}
+    for a in reached:
+        rows.setdefault(a.pred, set()).add(tuple(str(x) for x in a.args))
+    unreached: dict[str, list[Atom]] = {}
+    negated: set[str] = set()  # the predicates whose reachable atoms switch off by disable
+    for v in semi:
+        if v.target is None or not v.target.positive or v.target.predicate not in rows:
+            continue
+        params = tuple(Var(p) for p in v.params)
+        kinds = admitted(params, tuple(conjuncts(v.precondition)), statics, facts, task.objects)
+        hit = {r for r in rows[v.target.predicate] if all(map(set.__contains__, kinds, r))}
+        if math.prod(map(len, kinds)) - len(hit) >= len(hit):
+            negated.add(v.target.predicate)
+            continue
+        unreached[v.name] = [
+            Atom(UNREACHED_PREFIX + v.name, tuple(Const(x) for x in args))
+            for args in product(*(sorted(k) for k in kinds))
+            if args not in hit
+        ]
+    off = sorted((a for a in reached if a.pred in negated), key=str)
+    task, semi = disable(task, semi, tuple(off))
+    if not unreached:
+        return task, semi
+    return _guard(task, semi, UNREACHED_PREFIX, set(unreached), unreached, negated=False)
+
+
+def admitted(atom_args, pre, statics, facts, objects) -> list[set[str]]:
+    """For each argument, the objects that the unary static preconditions in `pre` admit
+    there by their kind (the type predicates of an action or a requirement).
+
+    A constant admits every object: constants in effects are values (`opened`, `empty`),
+    and the question is which *kinds* of object an action serves; so the rooms world keeps
+    the paper's classification (and its speed), while a drive for vans only is found.
+    """
+    out = []
+    for t in atom_args:
+        if isinstance(t, Const):
+            out.append(set(objects))
+            continue
+        kind = set(objects)
+        for c in pre:
+            if isinstance(c, Atom) and c.pred in statics and c.args == (t,):
+                kind &= {row[0] for row in facts.get(c.pred, ())}
+        out.append(kind)
+    return out
 
 
 def asked_for(task: Task) -> frozenset[tuple[str, bool]]:

@@ -27,6 +27,7 @@ from ..virtual import (
     disable,
     disabled_grounds,
     of_use,
+    prune,
 )
 from .run import Call, Goal, show_goal
 
@@ -277,8 +278,7 @@ class Caller:
             if reach is None:
                 self._pruned = (self.task, self.virtual.all)
             else:
-                atoms = tuple(sorted(reach, key=str))
-                task, semi = disable(self.task, self.virtual.semi, atoms)
+                task, semi = prune(self.task, self.virtual.semi, reach)
                 full = tuple(a for a in self.virtual.all if a.kind == FULL)
                 self._pruned = (task, full + semi)
         return self._pruned
