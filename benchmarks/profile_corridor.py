@@ -12,8 +12,11 @@ process, va2pddl or a planner) and the largest sum over all its processes, sampl
 
 Configurations: `default` (the goal-list calls share one translation above
 defaults.SHARE_ATOMS reachable atoms), `no-share` (`--no-share`: a translation per call,
-the configuration before issue 13), `share` (`--share`). `--solvable` takes the corridor's
-solvable twin (its door opened by a key within reach), which stage 0 solves.
+the configuration before issue 13), `share` (`--share`), `disabled-guard` (the pruning
+switches every semi schema off by `va_disabled_` facts, a fact per reachable atom, as
+before `virtual.prune` chose the guard with fewer facts; patched into that one process).
+`--solvable` takes the corridor's solvable twin (its door opened by a key within reach),
+which stage 0 solves.
 `--greedy-skip-reordering` gives the run's fd-greedy the translator option
 `--skip-variable-reordering` on the per-call path (patched into the registry of that
 one process only).
@@ -85,8 +88,24 @@ def tree_rss_kb(root: int) -> int:
     return sum(rss.get(pid, 0) for pid in tree)
 
 
+#: the CLI, with the pruning's guard always `va_disabled_` (the `disabled-guard` config)
+DISABLED_GUARD = """
+import sys
+from va2pddl.orchestrate import calls
+from va2pddl.virtual import disable
+calls.prune = lambda task, semi, reach: disable(task, semi, tuple(sorted(reach, key=str)))
+from va2pddl.cli import main
+sys.argv = ["va2pddl", *sys.argv[1:]]
+main()
+"""
+
 #: the `explain` options of each configuration
-FLAGS = {"default": [], "no-share": ["--no-share"], "share": ["--share"]}
+FLAGS = {
+    "default": [],
+    "no-share": ["--no-share"],
+    "share": ["--share"],
+    "disabled-guard": [],
+}
 
 
 def profile(a, config: str) -> dict:
@@ -96,6 +115,8 @@ def profile(a, config: str) -> dict:
         problem.write_text(world.problem)
         report = Path(tmp) / "report.json"
         cli = ["-c", PATCHED] if a.greedy_skip_reordering else ["-m", "va2pddl.cli"]
+        if config == "disabled-guard":
+            cli = ["-c", DISABLED_GUARD]
         command = [
             "/usr/bin/time", "-v", sys.executable, *cli, "explain",
             str(ROOT / "templates" / world.domain), str(problem), "--no-virtual", "robAt",

@@ -246,6 +246,21 @@ def test_the_search_says_when_its_time_ran_out():
     assert r.cut is not None and "--repair-time" in r.cut
 
 
+def test_no_check_is_made_where_the_relaxed_model_alone_takes_a_check_s_time():
+    """A check's translator computes the relaxed model first: where that model took 12 s on
+    the task and a check may take 10, no check is made, and the cut says why."""
+    task = api.load(*NO_BALL)
+    solver = Script({"carry(Ball1, left)"})
+    run = _layout_run(task)
+    r = search(run, task, _vset(task), solver, PLANNERS["fast-downward"], least=12.0)
+    assert r.found == () and solver.calls == 0 and r.tried == 0 and r.candidates > 0
+    assert r.cut is not None and "relaxed model" in r.cut and "12.0 s" in r.cut
+    assert r.searched
+    # below the limit, the checks are made as before
+    r = search(run, task, _vset(task), solver, PLANNERS["fast-downward"], least=9.0)
+    assert [describe(x.changes) for x in r.found] == ["add carry(Ball1, left) to the initial state"]
+
+
 class ActionScript:
     """A solver that answers `solved` only where the problem has an action whose name
     starts with `prefix`, and `unsolvable` otherwise."""

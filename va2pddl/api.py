@@ -181,7 +181,8 @@ def explain(
         bounds = (
             repair if left is None else replace(repair, seconds=max(min(repair.seconds, left), 0))
         )
-        found = repair_search(r, user, vset, solver, verifier, bounds, progress)
+        least = caller.model_seconds()
+        found = repair_search(r, user, vset, solver, verifier, bounds, progress, least)
         return explanation(r, user, vset, found)
 
     main = explained(run)

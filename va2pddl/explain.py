@@ -185,7 +185,8 @@ def _repairs(r: Repairs) -> list[str]:
     if not r.candidates:
         return ["no repair found: no change to try follows from this cause"] if r.searched else []
     if not r.found:
-        lines = [f"no repair found: {r.tried} of {r.candidates} candidates tried, none gave a plan"]
+        lines = [f"no repair found: {r.tried} of {r.candidates} candidates tried"]
+        lines[0] += ", none gave a plan" if r.tried else ""
     else:
         lines = ["repairs (each checked by a planner):"]
         lines += [f"  {i}. {x.sentence()}" for i, x in enumerate(r.found[:3], 1)]

@@ -195,8 +195,8 @@ def prune(
     `va_unreached_<name>(params)`, a fact per grounding that the requirement's kinds admit
     (`admitted`) and the relaxation does not reach. The two switch off the same ground
     actions, since the requirement stays in the precondition, so the ground task is the
-    same; the second keeps a large task small: at 512 corridor rooms, 511 facts for
-    `semi_e_isPlaced` instead of 261,633 (issue 13)."""
+    same; the second keeps a large task small: at 512 corridor rooms, 1,021 facts for
+    `semi_e_isPlaced` instead of 260,611 (issue 13)."""
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static}
     facts = facts_by_predicate(task.problem)

@@ -324,6 +324,11 @@ class Caller:
         """The atoms that the relaxed reachability found (0: not computed, or none)."""
         return 0 if self._relaxed is None else len(self._relaxed.atoms)
 
+    def model_seconds(self) -> float:
+        """The seconds inside the relaxed model's process (reach.py), 0 where it was not
+        computed."""
+        return sum(c.in_planner for c in self.calls if c.purpose == "reachability")
+
     def total_left(self) -> float | None:
         """Seconds left of the run's total time limit (None: no limit)."""
         if self.timeout is None:

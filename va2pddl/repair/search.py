@@ -92,13 +92,26 @@ def search(
     planner: Planner,
     bounds: Bounds = DEFAULT_BOUNDS,
     progress: Callable[[str], None] = lambda _m: None,
+    least: float = 0.0,
 ) -> Repairs:
-    """Try the run's candidates (candidates.py) until `bounds` stop the search."""
+    """Try the run's candidates (candidates.py) until `bounds` stop the search. `least`:
+    about the seconds that a check's translator needs before it can plan, the relaxed
+    model's on this task (the translator computes that model first, and a change of a fact
+    or an effect barely changes it); where that leaves a check no time, none is made."""
     if run.verdict in ("solved", "unexplained") or bounds.max_calls == 0:
         return Repairs()
     main, fallbacks = tiers(run, task, vset)
     cands = main + fallbacks
     progress(f"repairs: {len(main)} candidate changes, {len(fallbacks)} fallbacks")
+    limit = min(bounds.call_seconds, bounds.seconds)
+    if cands and 0 < limit <= least:
+        cut = (
+            f"no check made: a check runs Fast Downward's translator, whose relaxed model "
+            f"alone took {least:.1f} s on this task, and a check may take {limit:.1f} s "
+            "(--repair-call-time, --repair-time, or what --timeout left)"
+        )
+        progress(f"  {cut}")
+        return Repairs((), 0, len(cands), cut, searched=True)
     start = time.perf_counter()
     found: list[Repair] = []
     calls: list[Call] = []
