@@ -105,13 +105,13 @@ def search(
     progress(f"repairs: {len(main)} candidate changes, {len(fallbacks)} fallbacks")
     limit = min(bounds.call_seconds, bounds.seconds)
     if cands and 0 < limit <= least:
-        cut = (
+        why = (
             f"no check made: a check runs Fast Downward's translator, whose relaxed model "
             f"alone took {least:.1f} s on this task, and a check may take {limit:.1f} s "
             "(--repair-call-time, --repair-time, or what --timeout left)"
         )
-        progress(f"  {cut}")
-        return Repairs((), 0, len(cands), cut, searched=True)
+        progress(f"  {why}")
+        return Repairs((), 0, len(cands), why, searched=True)
     start = time.perf_counter()
     found: list[Repair] = []
     calls: list[Call] = []
