@@ -37,6 +37,11 @@ def test_one_goal_atom_with_no_plan_of_its_own_is_the_subset():
         "goal_subset",
         "repair",
     }
+    # Ball3 is in no room: the relaxed model proves that atom alone, and no planner is
+    # called for it; the other two atoms alone are planned
+    subset = [(c.goal, c.planner) for c in e.calls if c.purpose == "goal_subset"]
+    assert subset[-1] == ("at(Ball3,roomB)", "relaxed-reachability")
+    assert all(planner != "relaxed-reachability" for _g, planner in subset[:-1])
 
 
 def test_atoms_that_only_fail_together_are_named_together(tmp_path):

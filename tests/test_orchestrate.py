@@ -415,3 +415,24 @@ def test_a_goal_the_relaxed_model_does_not_reach_is_stage_0_s_proof(monkeypatch)
         (0, "stage", "relaxed-reachability", "unsolvable"),
     ]
     assert all(x.stage == 2 for x in r.calls[2:]) and r.verdict == "layout"
+
+
+def test_a_goal_subset_with_an_atom_the_relaxed_model_does_not_reach_needs_no_planner(
+    monkeypatch,
+):
+    """For a part of the goal (goal_subset.py), an atom that the model does not reach and
+    that is not true at the start is a proof; reached atoms, atoms true at the start and
+    negated atoms are none, and such a goal goes to the planner."""
+    _reaching(monkeypatch, frozenset([atom("robAt(room1)")]), goal=False)
+    c, _ = caller("rooms-case2", [], planner="fd-greedy")
+    c.first, c.prune = PLANNERS["lama+blind"], True
+    o = c.relaxed_proof((atom("robAt(room1)"), atom("robAt(room4)")), "goal_subset")
+    assert o is not None and (o.status, o.planner) == ("unsolvable", "relaxed-reachability")
+    assert (c.calls[-1].purpose, c.calls[-1].planner) == ("goal_subset", "relaxed-reachability")
+    # true at the start (a static fact, which the model does not list), reached, or negated
+    for goal in (
+        (atom("connected(door01,room0,room1)"),),
+        (atom("robAt(room1)"),),
+        (Not(atom("robAt(room4)")),),
+    ):
+        assert c.relaxed_proof(goal, "goal_subset") is None

@@ -283,18 +283,29 @@ class Caller:
                 self._pruned = (task, full + semi)
         return self._pruned
 
-    def relaxed_proof(self, goal: Goal) -> Outcome | None:
-        """Stage 0's answer without a planner where the relaxed model, computed before stage
-        0 to choose its planner (`first_planner`), does not reach the task's goal: the proof
-        of no plan that Fast Downward's translator gives before any search."""
+    def relaxed_proof(self, goal: Goal, purpose: str = "stage") -> Outcome | None:
+        """A stage-0 answer without a planner where the relaxed model, computed before stage
+        0 to choose its planner (`first_planner`), does not reach `goal`: the proof of no
+        plan that Fast Downward's translator gives before any search. For the task's own
+        goal the model's answer; for another (a goal subset), an atom of it that the model
+        does not reach and that is not true at the start (the model reaches all the atoms
+        it reaches together; a negated atom proves nothing here)."""
         self.first_planner()
         found = self._relaxed
-        assert self.task.problem is not None
-        if found is None or found.goal_reachable or goal != self.task.problem.goal:
+        p = self.task.problem
+        assert p is not None
+        if found is None:
             return None
+        if goal == p.goal:
+            if found.goal_reachable:
+                return None
+        else:
+            init = set(p.init)
+            if all(isinstance(g, Not) or g in found.atoms or g in init for g in goal):
+                return None
         why = "the goal is not reached even with every delete ignored (relaxed reachability)"
         o = Outcome("unsolvable", RELAXATION, reason=why)
-        self.calls.append(Call(0, show_goal(goal), o.status, 0.0, 0.0, RELAXATION, "stage"))
+        self.calls.append(Call(0, show_goal(goal), o.status, 0.0, 0.0, RELAXATION, purpose))
         self.progress(f"  planning for {show_goal(goal)}: no plan, {why}")
         return o
 

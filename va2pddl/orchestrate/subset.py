@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from ..engines import Outcome
 from .calls import Caller
 from .run import Goal
 
@@ -42,7 +43,7 @@ def goal_subset(c: Caller, goal: Goal) -> Subset:
     for g in goal:
         if spent():
             return Subset(goal, False, False, "the goal-subset search ran out of its time")
-        o = c.attempt(0, (), (g,), disable_goal=False, purpose="goal_subset").outcome
+        o = _stage0(c, (g,))
         if o.status == "unsolvable":
             return Subset((g,), True, False)
         singles = singles and o.status == "solved"
@@ -54,9 +55,16 @@ def goal_subset(c: Caller, goal: Goal) -> Subset:
         rest = tuple(x for x in kept if x != g)
         if spent():
             return Subset(goal, False, singles, "the goal-subset search ran out of its time")
-        o = c.attempt(0, (), rest, disable_goal=False, purpose="goal_subset").outcome
+        o = _stage0(c, rest)
         if o.status == "unsolvable":
             kept = list(rest)
         elif o.status != "solved":
             minimal = False  # no proof either way: g stays
     return Subset(tuple(kept), minimal, singles)
+
+
+def _stage0(c: Caller, goal: Goal) -> Outcome:
+    """A stage-0 answer for a part of the goal: the relaxed model's proof where it gives
+    one (an atom it does not reach), else a planner call."""
+    purpose = "goal_subset"
+    return c.relaxed_proof(goal, purpose) or c.attempt(0, (), goal, False, purpose).outcome
