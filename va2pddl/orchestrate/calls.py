@@ -172,10 +172,20 @@ class Caller:
         place where pruning is on and finds at least SHARE_ATOMS reachable atoms; the
         relaxed reachability is then computed before stage 0, once for the run."""
         first = self.first or self.planner
-        if first.large is None or not self.prune:
+        found = self._stage0_model()
+        if first.large is None or found is None or len(found.atoms) < SHARE_ATOMS:
             return first
+        return PLANNERS[first.large]
+
+    def _stage0_model(self) -> Relaxed | None:
+        """The relaxed model where the fast mode computes it before stage 0, to choose its
+        planner (pruning on, and a stage-0 planner with a `large` one): once for the run;
+        None elsewhere, or where it was not found."""
+        first = self.first or self.planner
+        if first.large is None or not self.prune:
+            return None
         self._reach(0)
-        return PLANNERS[first.large] if self._reachable >= SHARE_ATOMS else first
+        return self._relaxed
 
     # -- helpers -----------------------------------------------------------------------
 
@@ -285,13 +295,12 @@ class Caller:
 
     def relaxed_proof(self, goal: Goal, purpose: str = "stage") -> Outcome | None:
         """A stage-0 answer without a planner where the relaxed model, computed before stage
-        0 to choose its planner (`first_planner`), does not reach `goal`: the proof of no
+        0 to choose its planner (`_stage0_model`), does not reach `goal`: the proof of no
         plan that Fast Downward's translator gives before any search. For the task's own
         goal the model's answer; for another (a goal subset), an atom of it that the model
         does not reach and that is not true at the start (the model reaches all the atoms
         it reaches together; a negated atom proves nothing here)."""
-        self.first_planner()
-        found = self._relaxed
+        found = self._stage0_model()
         p = self.task.problem
         assert p is not None
         if found is None:
