@@ -39,13 +39,19 @@ from va2pddl.bench.worlds import corridor_world
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: the CLI, with fd-greedy's translator told to skip the variable reordering
-PATCHED = """
-import dataclasses, sys
+#: a patch of the process before the CLI runs: fd-greedy's translator told to skip the
+#: variable reordering (`--greedy-skip-reordering`)
+SKIP_PATCH = """
+import dataclasses
 from va2pddl.engines import registry
 greedy = registry.PLANNERS["fd-greedy"]
 registry.PLANNERS["fd-greedy"] = dataclasses.replace(
     greedy, translate_options=(registry.SKIP_REORDERING,))
+"""
+
+#: the CLI, run in the process after its patches
+CLI = """
+import sys
 from va2pddl.cli import main
 sys.argv = ["va2pddl", *sys.argv[1:]]
 main()
@@ -88,16 +94,13 @@ def tree_rss_kb(root: int) -> int:
     return sum(rss.get(pid, 0) for pid in tree)
 
 
-#: the CLI, with the pruning's guard always `va_disabled_` (the `disabled-guard` config)
-DISABLED_GUARD = """
-import sys
+#: the patch of the `disabled-guard` config: the pruning's guard always `va_disabled_`
+GUARD_PATCH = """
 from va2pddl.orchestrate import calls
 from va2pddl.virtual import disable
 calls.prune = lambda task, semi, reach: disable(task, semi, tuple(sorted(reach, key=str)))
-from va2pddl.cli import main
-sys.argv = ["va2pddl", *sys.argv[1:]]
-main()
 """
+PATCHES = {"disabled-guard": GUARD_PATCH}
 
 #: the `explain` options of each configuration
 FLAGS = {
@@ -114,9 +117,8 @@ def profile(a, config: str) -> dict:
         problem = Path(tmp) / f"corridor{a.rooms}.va"
         problem.write_text(world.problem)
         report = Path(tmp) / "report.json"
-        cli = ["-c", PATCHED] if a.greedy_skip_reordering else ["-m", "va2pddl.cli"]
-        if config == "disabled-guard":
-            cli = ["-c", DISABLED_GUARD]
+        patch = SKIP_PATCH * a.greedy_skip_reordering + PATCHES.get(config, "")
+        cli = ["-c", patch + CLI] if patch else ["-m", "va2pddl.cli"]
         command = [
             "/usr/bin/time", "-v", sys.executable, *cli, "explain",
             str(ROOT / "templates" / world.domain), str(problem), "--no-virtual", "robAt",
