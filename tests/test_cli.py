@@ -76,4 +76,5 @@ def test_explain_refuses_a_planner_that_ignores_costs_at_the_virtual_stages(runn
 
 def test_engines_says_what_auto_means_for_explain(runner):
     result = runner.invoke(app, ["engines"])
-    assert "for `explain` (--mode fast), lama+blind at stage 0 and fd-greedy" in result.stdout
+    said = "for `explain` (--mode fast), lama+blind at stage 0 and greedy+symk after it"
+    assert said in result.stdout and "(fd-greedy where up-symk is not installed)" in result.stdout

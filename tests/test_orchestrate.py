@@ -396,6 +396,21 @@ def test_stage_0_of_a_large_task_takes_the_registry_s_large_planner(
     assert c.first_planner().name == expected
 
 
+@pytest.mark.parametrize("reachable, expected", [(3, "greedy+symk"), (60_000, "fd-greedy")])
+def test_after_stage_0_a_large_task_takes_the_registry_s_large_planner(
+    monkeypatch, reachable, expected
+):
+    """The fast mode's SymK beside fd-greedy is for tasks below SHARE_ATOMS: on a large one
+    its own translation would take a core and as much memory again for the whole call."""
+    reach = frozenset(atom(f"robAt(room{i})") for i in range(reachable))
+    _reaching(monkeypatch, reach)
+    c, _ = caller("rooms-case2", [], planner="greedy+symk", prune=True)
+    c.first = PLANNERS["lama+blind"]
+    c.first_planner()  # the relaxed model, computed before stage 0
+    assert c._planner(1).name == expected and c._planner(2).name == expected
+    assert c._planner(0).name == ("lama+blind" if reachable < 50_000 else "fd-ff-first")
+
+
 def test_without_pruning_stage_0_keeps_its_planner(monkeypatch):
     monkeypatch.setattr(orch.calls, "relaxed_model", lambda *a: pytest.fail("computed"))
     c, _ = caller("rooms-solvable", [plan(*SOLVABLE_PLAN)], planner="fd-greedy")

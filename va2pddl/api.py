@@ -6,9 +6,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from .defaults import DEFAULT_MODE, FAST_PLANNER, MODES, SATISFICING
-from .engines import DEFAULT_PLANNER, PLANNERS, Outcome
+from .defaults import DEFAULT_MODE, FAST_PLANNER, FAST_PORTFOLIO, MODES, SATISFICING
+from .engines import DEFAULT_PLANNER, PLANNERS, Outcome, lead
 from .engines.plan_file import read_plan
+from .engines.registry import installed
 from .engines.solve import planner, solve
 from .errors import Va2pddlError
 from .explain import Explanation, explanation
@@ -88,12 +89,13 @@ def explain_plan(
     return explanation(run, task, vset)
 
 
-def _planners(task: Task, vset: VirtualSet, planner_name: str, mode: str):
+def _planners(task: Task, vset: VirtualSet, planner_name: str, mode: str, prover: bool = True):
     """The planners of stage 0 and of the stages with virtual actions (README, "Modes").
 
     A planner named by the user is the one used at every stage. Under `auto`, the fast
-    mode takes lama-first for stage 0 (any plan will do) and fd-greedy after it, and the
-    naive mode the first cost-optimal planner that handles the task, at every stage.
+    mode takes lama-first for stage 0 (any plan will do) and fd-greedy after it (with
+    `prover`, beside SymK's prover where up-symk is installed), and the naive mode the
+    first cost-optimal planner that handles the task, at every stage.
     """
     if mode not in MODES:
         raise Va2pddlError(f"unknown mode {mode!r}; expected one of: {', '.join(MODES)}")
@@ -107,7 +109,9 @@ def _planners(task: Task, vset: VirtualSet, planner_name: str, mode: str):
         p = planner(DEFAULT_PLANNER, needed)
         return p, p
     sat = PLANNERS[SATISFICING]
-    return (None if sat.lacks(normal) else sat), planner(FAST_PLANNER, needed)
+    race = prover and installed(PLANNERS[FAST_PORTFOLIO])
+    fast = FAST_PORTFOLIO if race else FAST_PLANNER
+    return (None if sat.lacks(normal) else sat), planner(fast, needed)
 
 
 def explain(
@@ -127,6 +131,7 @@ def explain(
     repair: Bounds = REPAIR_BOUNDS,
     alternatives: int = 1,
     share: bool | None = None,
+    prover: bool = True,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -142,6 +147,8 @@ def explain(
     `alternatives`: up to this many distinct causes, the first the report itself
     (orchestrate/alternatives.py). `share`: the goal-list calls search one translation
     (engines/sas.py); None: where pruning found at least defaults.SHARE_ATOMS atoms.
+    `prover`: under `auto` in the fast mode, SymK beside fd-greedy (`greedy+symk`) where
+    up-symk is installed; False: fd-greedy alone.
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -150,7 +157,7 @@ def explain(
     if alternatives < 1:
         raise Va2pddlError(f"--max must be at least 1, got {alternatives}")
     vset = virtual(task, max_steps, no_virtual)
-    first, p = _planners(task, vset, planner_name, mode)
+    first, p = _planners(task, vset, planner_name, mode, prover)
     user = task
     if (mode == "fast") if ground_kinds is None else ground_kinds:
         task, vset = split_kinds(task, vset)
@@ -171,9 +178,7 @@ def explain(
     run = orchestrate(caller)
     # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans
     # decide (lama-first): a plan is all a check needs, and one process leaves a core free
-    verifier = caller.first_planner()
-    if verifier.members:
-        verifier = PLANNERS[verifier.members[0]]
+    verifier = lead(caller.first_planner())
     others = find_alternatives(caller, run, alternatives) if alternatives > 1 else []
 
     def explained(r):

@@ -15,6 +15,7 @@ import typer
 from .console import LazyConsole, escape
 from .defaults import (
     FAST_PLANNER,
+    FAST_PORTFOLIO,
     MAX_CHECKS,
     MAX_REPAIR_CALLS,
     REPAIR_CALL_SECONDS,
@@ -554,7 +555,8 @@ def engines_cmd(
     out.print(
         f"  auto (the default): for `plan` and `explain --mode naive`, the first of "
         f"{', '.join(AUTO_ORDER)} that fits the task, at every stage; for `explain` "
-        f"(--mode fast), {SATISFICING} at stage 0 and {FAST_PLANNER} after it"
+        f"(--mode fast), {SATISFICING} at stage 0 and {FAST_PORTFOLIO} after it "
+        f"({FAST_PLANNER} where up-symk is not installed)"
     )
     out.print(
         "  a planner that ignores costs may plan stage 0 only: explain refuses it at the "

@@ -7,6 +7,8 @@ DEFAULT_MODE = "fast"
 #: the planners of the fast mode: stage 0, and the stages with virtual actions under `auto`
 SATISFICING = "lama+blind"
 FAST_PLANNER = "fd-greedy"
+#: in FAST_PLANNER's place where up-symk is installed: fd-greedy beside SymK's prover
+FAST_PORTFOLIO = "greedy+symk"
 
 #: the goal-list calls share one translation (engines/sas.py) when pruning found at least
 #: this many atoms reachable: below it a translation per call costs little (a 100-room

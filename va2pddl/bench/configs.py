@@ -13,6 +13,7 @@ class Config:
     note: str
     prune: bool | None = None  # None: the mode's default (on in the fast mode)
     repairs: int | None = None  # the repair search's calls; None: explain's default
+    prover: bool = True  # SymK beside fd-greedy in the fast mode (api.explain)
 
 
 CONFIGS: dict[str, Config] = {
@@ -36,8 +37,16 @@ CONFIGS: dict[str, Config] = {
             "default",
             "auto",
             "fast",
-            "va2pddl's default: lama-first at stage 0, then fd-greedy with the semi virtual "
-            "actions of relaxed-reachable atoms pruned",
+            "va2pddl's default: lama-first at stage 0, then fd-greedy (beside SymK's prover "
+            "where up-symk is installed) with the semi virtual actions of relaxed-reachable "
+            "atoms pruned",
+        ),
+        Config(
+            "no-prover",
+            "auto",
+            "fast",
+            "the default with fd-greedy alone at the stages with virtual actions",
+            prover=False,
         ),
         Config(
             "fast-unpruned",

@@ -40,7 +40,13 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         task = api.load(domain, problem)
         bounds = Bounds() if cfg.repairs is None else Bounds(max_calls=cfg.repairs)
         e = api.explain(
-            task, cfg.planner, timeout=timeout, mode=cfg.mode, prune=cfg.prune, repair=bounds
+            task,
+            cfg.planner,
+            timeout=timeout,
+            mode=cfg.mode,
+            prune=cfg.prune,
+            repair=bounds,
+            prover=cfg.prover,
         )
     except Va2pddlError as err:
         return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}

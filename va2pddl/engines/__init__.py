@@ -4,7 +4,7 @@ Only the registry and the outcome types are imported here: solve.py imports UP's
 which cost seconds, so commands that do not plan never import it."""
 
 from .outcome import Outcome, Step
-from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of
+from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of, lead
 
 __all__ = [
     "AUTO_ORDER",
@@ -15,4 +15,5 @@ __all__ = [
     "Outcome",
     "Step",
     "engines_of",
+    "lead",
 ]

@@ -58,8 +58,8 @@ class Planner:
     # A portfolio: these planners side by side, one process each; the first one's plan or
     # any one's proof wins, and the others are killed (engines.solve.race)
     members: tuple[str, ...] = ()
-    # The planner that takes this one's place at stage 0 of the fast mode where pruning
-    # finds at least defaults.SHARE_ATOMS relaxed-reachable atoms (orchestrate/calls.py)
+    # The planner that takes this one's place in the fast mode where pruning finds at
+    # least defaults.SHARE_ATOMS relaxed-reachable atoms (orchestrate/calls.py)
     large: str | None = None
 
     @property
@@ -161,6 +161,15 @@ PLANNERS: dict[str, Planner] = {
             large="fd-ff-first",
         ),
         Planner(
+            "greedy+symk",
+            "",
+            note="the stages with virtual actions of the fast mode, where up-symk is "
+            "installed: fd-greedy (finds the plan) beside SymK (proves no plan), one process "
+            "each; fd-greedy's plan or the first proof wins; fd-greedy alone on a large task",
+            members=("fd-greedy", "symk-opt"),
+            large="fd-greedy",
+        ),
+        Planner(
             "enhsp",
             "enhsp",
             supports=_ALL - {"action_costs"},
@@ -172,6 +181,12 @@ PLANNERS: dict[str, Planner] = {
 #: `auto` takes the first of these that supports everything the task needs
 AUTO_ORDER = ("fast-downward-opt", "fd-hmax", "enhsp-opt")
 DEFAULT_PLANNER = "auto"
+
+
+def lead(p: Planner) -> Planner:
+    """The planner whose plans a portfolio reports (its first member); p itself otherwise.
+    It alone searches a translation that calls share (engines/sas.py)."""
+    return PLANNERS[p.members[0]] if p.members else p
 
 
 def engines_of(p: Planner) -> list[str]:

@@ -14,7 +14,7 @@ from unified_planning.model import Problem as UPProblem
 
 from ..defaults import MAX_CHECKS, SHARE_ATOMS
 from ..dsl.syntax import Atom, Not, atom_of
-from ..engines import PLANNERS, Outcome, Planner, sas
+from ..engines import PLANNERS, Outcome, Planner, lead, sas
 from ..errors import PlannerChoiceError
 from ..model import FULL, SEMI, Action, Task
 from ..pddl.build import to_up
@@ -196,7 +196,7 @@ class Caller:
         the call's goal is set and its switched-off ground actions are left out. Where the
         translator fails or the goal is not in the SAS task, the call takes `solver`."""
         wanted = self._reachable >= SHARE_ATOMS if self.share is None else self.share
-        if not wanted or sas.search_config(self._planner(stage)) is None:
+        if not wanted or sas.search_config(lead(self._planner(stage))) is None:
             return None
         assert base.problem is not None
         # the virtual actions that no precondition or goal asks for are left out as well
@@ -209,7 +209,7 @@ class Caller:
             key = (id(base), kinds)
             t = self._translated.get(key)
             if t is None:
-                t = self._translate(stage, whole, kept, p, limit)
+                t = self._translate(stage, whole, kept, lead(p), limit)
                 if isinstance(t, Outcome) and t.status == "timeout":
                     return replace(t, planner=p.name)  # not kept: a later call may try again
                 self._translated[key] = t
@@ -221,6 +221,10 @@ class Caller:
         return solve
 
     def _planner(self, stage: int) -> Planner:
+        """The planner of a stage's calls: stage 0's (`first_planner`), else `planner`, or
+        the registry's `large` one in its place where the relaxed reachability found at
+        least SHARE_ATOMS atoms (the fast mode's SymK beside fd-greedy is for small tasks
+        only: on a large one its own translation takes memory and a core for the whole call)."""
         if stage == 0:
             return self.first_planner()
         if not self.planner.uses_costs:
@@ -229,6 +233,8 @@ class Caller:
                 f"costs, so it would take virtual actions as freely as normal ones; plan the "
                 f"stages with virtual actions with one of: {', '.join(cost_aware())}"
             )
+        if self.planner.large is not None and self._reachable >= SHARE_ATOMS:
+            return PLANNERS[self.planner.large]
         return self.planner
 
     def _task_for(self, kinds, goal: Goal, base: Task, virtual, disable_goal: bool):
@@ -247,7 +253,7 @@ class Caller:
         stage-2 translation that the goal-list calls share, where one was made: its other
         virtual operators are left out. Where an allowed one is not in it, the UP path."""
         shared = [t for t in self._translated.values() if isinstance(t, sas.Translated)]
-        if not shared or sas.search_config(self._planner(stage)) is None:
+        if not shared or sas.search_config(lead(self._planner(stage))) is None:
             return None
         t = shared[0]
         off = t.all_but(set(self.virtual.by_name), allowed)
@@ -260,7 +266,7 @@ class Caller:
         takes `solver` where the goal is not in `t`."""
 
         def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
-            o = sas.search(t, problem, literals, off, p, limit)
+            o = sas.search(t, problem, literals, off, lead(p), limit)
             return self.solver(problem, p, limit) if o is None else o
 
         return solve

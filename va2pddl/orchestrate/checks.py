@@ -86,7 +86,7 @@ def without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:
             again,
             True,
             (
-                f"{c.planner.name} first found a plan with a full virtual step for "
+                f"{o.planner} first found a plan with a full virtual step for "
                 f"{show_goal(g)}; without full virtual actions a plan exists, so no action is "
                 f"missing there"
             ),
