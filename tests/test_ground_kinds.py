@@ -26,6 +26,49 @@ def test_an_atom_no_ground_action_adds_gets_a_full_twin():
     assert facts == {f"{UNPRODUCED_PREFIX}semi_e_at(crate1,{p})" for p in places}
 
 
+def _van_to_market(tmp_path):
+    """problem_no_way with the van itself to reach the market, where no road leads."""
+    text = (ROADS / "problem_no_way.pddl").read_text()
+    (tmp_path / "p.pddl").write_text(
+        text.replace("(:goal (at crate1 market))", "(:goal (at van1 market))")
+    )
+    return api.load(ROADS / "domain.pddl", tmp_path / "p.pddl")
+
+
+def test_a_goal_atom_whose_producers_static_facts_block_gets_a_full_twin(tmp_path):
+    """No road leads into the market: drive(van1, ?a, market) has no grounding whose static
+    preconditions are facts, so no ground action adds the goal at(van1, market) (the
+    translator's grounding says the same). Atoms outside the goal keep the test by kinds:
+    at(crate1, market) has unload, whose static preconditions are types."""
+    task = _van_to_market(tmp_path)
+    new, _vset = ground_kinds(task, api.virtual(task))
+    facts = {str(f) for f in new.problem.init if f.pred.startswith(UNPRODUCED_PREFIX)}
+    assert facts == {f"{UNPRODUCED_PREFIX}semi_e_at(van1,market)"}
+
+
+def test_a_goal_atom_no_ground_action_adds_is_a_lack_of_action_with_its_static_block(tmp_path):
+    """Per ground atom (the fast mode), the goal is a lack of action, and the static fact
+    that blocks drive there is named with it, as the paper's stage 3 names it per schema;
+    both fixes are offered."""
+    task = _van_to_market(tmp_path)
+    e = api.explain(task, ground_kinds=False)
+    assert e.status == "static_unmet" and e.static_unmet == ("road(?a,market)",)
+    e = api.explain(task)
+    assert e.status == "lack_of_action" and e.static_unmet == ("road(?a,market)",)
+    assert [s.atom for s in e.virtual_steps] == ["at(van1,market)"]
+    assert "no action makes at(van1, market) true" in e.text
+    assert "drive(van1, ?a, market) cannot be done for any ?a because road(?a, market)" in e.text
+    assert any(c.literal.pred == "road" for r in e.repairs for c in r.changes)
+
+
+def test_past_its_join_budget_a_goal_atom_is_admitted_by_kinds(monkeypatch, tmp_path):
+    """A join that takes more than JOIN_STEPS falls back to the test by kinds, which
+    over-approximates: the road's block is not seen, and nothing is called unproduced."""
+    monkeypatch.setattr("va2pddl.ground_kinds.JOIN_STEPS", 0)
+    task = _van_to_market(tmp_path)
+    assert ground_kinds(task, api.virtual(task))[0] == task
+
+
 def test_value_constants_do_not_split_a_schema():
     """putdown adds handStatus(G, empty), openDoor doorStatus(D, opened): constants are
     values, not kinds, so the rooms world keeps the paper's classification unchanged."""

@@ -250,13 +250,16 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
             lit = ground_effect(vset.by_name[s.action], s.args)
             need = "1 step of the plan needs it" if times == 1 else f"{times} steps need it"
             lines.append(_no_action(lit, need))
+        if run.findings:
+            lines.append("the actions that have such an effect are blocked by static facts:")
+            lines += [f"  {line}" for line in _static(run)]
     if run.no_action:
         lines.append("lack of action:")
         need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
         lines += [_no_action(lit, f"{need} needs it") for lit in run.no_action]
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
-        if run.findings:
+        if run.findings and not full:
             lines.append("and no action can make a ring atom true where it is needed:")
             lines += [f"  {line}" for line in _static(run)]
     if run.verdict == "static_unmet":

@@ -8,7 +8,11 @@ preconditions. Here a ground atom counts as produced when some action with that 
 admits its arguments, position by position, by the unary static preconditions that the
 action puts on those variables (its types); a constant there admits every object (it is a
 value such as `opened`, not a kind). That over-approximates the ground actions, so an atom
-reported as unproduced is one that no ground action adds.
+reported as unproduced is one that no ground action adds. For the goal's atoms the test is
+tighter: an action admits one only through a grounding whose static preconditions are all
+facts (the static part of the translator's grounding), within JOIN_STEPS; other atoms keep
+the test by kinds, since inside a plan a statically blocked atom is where the paper finds
+layout problems (README, "Full or semi per ground atom").
 
 Each semi schema with unproduced groundings gets a twin `full_<pol>_<pred>` for exactly
 those (the static `va_unproduced_<name>(params)`, true of them), and the semi schema the
@@ -20,12 +24,16 @@ from __future__ import annotations
 from dataclasses import replace
 from itertools import product
 
-from .dsl.syntax import And, Atom, Const, Not, Var, conjuncts, dnf
+from .dsl.syntax import And, Atom, Const, Not, Var, atoms_of, conjuncts, dnf
 from .model import FULL, SEMI, Action, Predicate, Task, facts_by_predicate
+from .static_check import static_join
 from .virtual import UNPRODUCED_PREFIX, VirtualSet, admitted
 
 #: ground atoms one schema may enumerate at most; past it, the schema stays as it is
 MAX_ATOMS = 200_000
+#: join steps over the static facts for one producer's groundings; past it, the producer
+#: admits each argument by its unary static preconditions alone
+JOIN_STEPS = 100_000
 
 
 def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
@@ -35,9 +43,10 @@ def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
     preds = list(task.domain.predicates)
     init = list(task.problem.init)
     semi, full = [], list(vset.full)
+    join = static_join(task)
     for v in vset.semi:
         assert v.target is not None
-        unproduced = _unproduced(task, facts, v)
+        unproduced = _unproduced(task, facts, v, join)
         if not unproduced:
             semi.append(v)
             continue
@@ -58,20 +67,34 @@ def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
     return new, VirtualSet(tuple(full), tuple(semi), vset.c, vset.n)
 
 
-def _unproduced(task: Task, facts, v: Action) -> list[tuple[str, ...]]:
+def _unproduced(task: Task, facts, v: Action, join) -> list[tuple[str, ...]]:
     """The groundings of v's target that its requirement allows and no action adds."""
     assert v.target is not None
     statics = {p.name for p in task.domain.predicates if p.static}
     objects = task.objects
     pred, positive = v.target.predicate, v.target.positive
-    # where each producer admits the arguments
-    producers = []
+    # where each producer admits the arguments; for the goal's atoms, the argument tuples
+    # of its groundings whose static preconditions are facts, where that join is small
+    assert task.problem is not None
+    goal = {
+        tuple(str(x) for x in atom.args)
+        for g in task.problem.goal
+        for atom, pos in atoms_of(g)
+        if atom.pred == pred and pos == positive
+    }
+    joined: set[tuple[str | None, ...]] | None = set() if goal else None
+    admits = []
     for a in task.domain.actions:
         cases = dnf(a.precondition) or [()]
         for atom, pos in a.literal_effects():
             if atom.pred == pred and pos == positive:
                 for case in cases:  # some case of the precondition admits it
-                    producers.append(admitted(atom.args, case, statics, facts, objects))
+                    admits.append(admitted(atom.args, case, statics, facts, objects))
+                    found = None if joined is None else _produced(atom.args, case, statics, join)
+                    if found is None:
+                        joined = None  # past the join's budget: the goal's atoms as others
+                    elif joined is not None:
+                        joined |= found
     # the atoms the virtual action's requirement allows (its unary statics), as a product
     required = admitted(
         tuple(Var(p) for p in v.params), tuple(conjuncts(v.precondition)), statics, facts, objects
@@ -81,8 +104,43 @@ def _unproduced(task: Task, facts, v: Action) -> list[tuple[str, ...]]:
         size *= len(r)
     if size > MAX_ATOMS:
         return []
+
+    def admitted_by_kinds(args: tuple[str, ...]) -> bool:
+        return any(all(x in e for x, e in zip(args, ext, strict=True)) for ext in admits)
+
+    covered = _covered_by(joined or set())
     return [
         args
         for args in product(*(sorted(r) for r in required))
-        if not any(all(x in e for x, e in zip(args, ext, strict=True)) for ext in producers)
+        if not admitted_by_kinds(args)
+        or (joined is not None and args in goal and not covered(args))
     ]
+
+
+def _produced(args, case, statics, join) -> set[tuple[str | None, ...]] | None:
+    """The argument tuples of an effect over the bindings that meet the static atoms of one
+    case of its action's precondition (None: the join took more than JOIN_STEPS). None in
+    a tuple admits every object there: a constant (a value, see `virtual.admitted`) or a
+    variable that no static atom binds."""
+    atoms = [x for x in case if isinstance(x, Atom) and x.pred in statics]
+    bindings = join(atoms, JOIN_STEPS)
+    if bindings is None:
+        return None
+    return {tuple(b.get(t.name) if isinstance(t, Var) else None for t in args) for b in bindings}
+
+
+def _covered_by(patterns: set[tuple[str | None, ...]]):
+    """A test of whether an argument tuple matches one of the patterns (None: any object),
+    through a set per pattern shape."""
+    shapes: dict[tuple[bool, ...], set[tuple[str, ...]]] = {}
+    for p in patterns:
+        shape = tuple(x is not None for x in p)
+        shapes.setdefault(shape, set()).add(tuple(x for x in p if x is not None))
+
+    def covered(args: tuple[str, ...]) -> bool:
+        return any(
+            tuple(a for a, bound in zip(args, shape, strict=True) if bound) in keys
+            for shape, keys in shapes.items()
+        )
+
+    return covered

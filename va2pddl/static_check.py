@@ -8,7 +8,7 @@ paper says). Pure model logic: no planner is called.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 
 from .dsl.syntax import And, Atom, Const, Not, Var, When, conjuncts, dnf
@@ -144,6 +144,22 @@ def without_achiever(
     )
 
 
+def static_join(task: Task) -> Callable[[list[Atom], int], list[Binding] | None]:
+    """A join of static atoms over the task's initial facts, through the check's index:
+    `join(atoms, limit)` gives every binding of their variables that makes each atom a
+    fact, or None past `limit` join steps (ground_kinds.py)."""
+    ctx = _context(task, ())
+
+    def join(atoms: list[Atom], limit: int) -> list[Binding] | None:
+        ctx.spent, ctx.limit = 0, limit
+        try:
+            return list(ctx._join(atoms, {}))
+        except _OutOfBudget:
+            return None
+
+    return join
+
+
 def _context(task: Task, actions: tuple[Action, ...]) -> _Context:
     """The task's initial facts, static predicates and objects, for `actions`."""
     assert task.problem is not None
@@ -166,6 +182,7 @@ class _Context:
         self.statics, self.facts, self.actions, self.init = statics, facts, actions, init
         self.objects = objects
         self.spent = 0
+        self.limit = MAX_BINDINGS
         self._index: dict[tuple, dict[tuple, list[tuple[str, ...]]]] = {}
 
     def holds(self, lit: Atom | Not, theta: Binding) -> bool:
@@ -231,7 +248,7 @@ class _Context:
         for row in rows:
             if spend:
                 self.spent += 1
-                if self.spent > MAX_BINDINGS:
+                if self.spent > self.limit:
                     raise _OutOfBudget
             b = dict(theta)
             if all(_unify(t, v, b) for t, v in zip(first.args, row, strict=True)):

@@ -87,7 +87,8 @@ def full(c: Caller, found: Found) -> Run | Found:
     if o.status != "solved":
         return _stopped(c, 1, o, found)
     r = minimise(c, 1, goal, o, none_without_virtual=True)
-    return _decided(c, "lack_of_action", 1, r.outcome, found, minimal=r.minimal)
+    statics = _full_statics(c, r.outcome)
+    return _decided(c, "lack_of_action", 1, r.outcome, found, minimal=r.minimal, findings=statics)
 
 
 def goal_list(c: Caller, found: Found) -> Run | Found:
@@ -111,7 +112,9 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
         o, minimal = r.outcome, minimal and r.minimal
         so_far = replace(so_far, confirmed=confirmed, notes=tuple(notes))
         if _has(c, o, FULL):
-            return _decided(c, "lack_of_action_and_layout", 2, o, so_far, minimal=minimal)
+            statics = _full_statics(c, o)
+            verdict = "lack_of_action_and_layout"
+            return _decided(c, verdict, 2, o, so_far, minimal=minimal, findings=statics)
         plan = o.plan or ()
         at = next((i for i, s in enumerate(plan) if _kind(c, s.action) == SEMI), None)
         if at is None:
@@ -138,6 +141,27 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
     return _unexplained(
         c, 2, Why.GOAL_LIST_LIMIT, f"the goal list grew past {MAX_GOALS}", tuple(goals)
     )
+
+
+def _full_statics(c: Caller, o: Outcome) -> tuple[Finding, ...]:
+    """For each full step of the plan, the normal actions with its effect that static facts
+    block (a fact that no fact matches, not a type): where the fast mode decides full per
+    ground atom (ground_kinds.py), an atom that no ground action adds may have actions that
+    would add it, given a static fact that the task lacks (no road into a place)."""
+    plan = o.plan or ()
+    found: dict[tuple, Finding] = {}
+    types = {p.name for p in c.task.domain.predicates if p.is_type}
+    for i, s in enumerate(plan):
+        if _kind(c, s.action) != FULL:
+            continue
+        lit = ground_effect(c.virtual.by_name[s.action], s.args)
+        step = _needing(c, plan[i + 1 :], lit)
+        for f in check(c.task, c.task.domain.actions, (lit,), depth=1).findings:
+            if any(a.pred not in types for a in f.unmet):
+                by = None if step is None else f"{step.action}({','.join(step.args)})"
+                f = replace(f, needed_by=by)
+                found.setdefault((f.unmet, f.achiever, f.needed), f)
+    return tuple(found.values())
 
 
 def _ring_statics(c: Caller, ring: tuple[Goal, ...]) -> tuple[Finding, ...]:

@@ -67,11 +67,14 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         _lack_options(task, steps, group, init, goal) for group in _grouped(lacking)
     ]
     statics: list[Candidate] = []
-    if run.verdict == "static_unmet" or (run.findings and run.verdict != "lack_of_action"):
+    instead: list[Candidate] = []  # the static facts that would let an action do a full step
+    if run.findings and lacking:
+        instead = _static_options(run, task, init)
+    elif run.verdict == "static_unmet" or run.findings:
         statics = _static_options(run, task, init)
         if statics:
             groups.append(statics)
-    out = _combined(groups) if groups else []
+    out = (_combined(groups) if groups else []) + instead
     facts = _init_changes(layout, init, goal)
     if facts:
         sets = [c for k in range(1, MAX_LAYOUT_FACTS + 1) for c in combinations(facts, k)]
