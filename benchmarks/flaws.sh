@@ -2,8 +2,9 @@
 # Reproduces benchmarks/flaws/ (see benchmarks/RESULTS.md, "Flaws with a known cause"):
 # the flaw set from ../shared/benchmarks/solvable (seed 0, 1 kept of at most 6 tried per
 # task and flaw type, each proved unsolvable by lama+blind within 30 s), the default
-# configuration on every variant (60 s a run, two runs at a time, though stage 0 alone
-# takes both cores for a moment), and how many of the causes each report lists are real.
+# configuration on every variant (60 s a run, one run at a time: stage 0 and, where
+# up-symk is installed, the stages after it run two planner processes), and how many of
+# the causes each report lists are real.
 # The variants are made from others' files, so they stay in a temporary folder; only the
 # figures are kept.
 # About 35 minutes on 2 cores.
@@ -13,7 +14,7 @@ out=${1:-benchmarks/flaws}
 shared=${SHARED:-../shared/benchmarks}
 tmp=$(mktemp -d)
 va2pddl flaws "$shared/solvable" -o "$tmp/set" --seed 0 --per-task 1 --tries 6 --timeout 30
-va2pddl bench "$tmp/set" --planners default --timeout 60 --jobs 2 --out "$tmp/bench"
+va2pddl bench "$tmp/set" --planners default --timeout 60 --jobs 1 --out "$tmp/bench"
 python3 benchmarks/precision.py "$tmp/bench" --timeout 30
 mkdir -p "$out"
 cp "$tmp/set/flaws.json" "$out/"

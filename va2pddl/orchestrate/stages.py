@@ -145,9 +145,11 @@ def goal_list(c: Caller, found: Found) -> Run | Found:
 
 def _full_statics(c: Caller, o: Outcome) -> tuple[Finding, ...]:
     """For each full step of the plan, the normal actions with its effect that static facts
-    block (a fact that no fact matches, not a type): where the fast mode decides full per
-    ground atom (ground_kinds.py), an atom that no ground action adds may have actions that
-    would add it, given a static fact that the task lacks (no road into a place)."""
+    block, where none of those is a type: where the fast mode decides full per ground atom
+    (ground_kinds.py), an atom that no ground action adds may have actions that would add
+    it, given a static fact that the task lacks (no road into a place). An action that
+    needs a type the object lacks (`part(b0)` of a board) is no way to it, whatever else
+    it lacks."""
     plan = o.plan or ()
     found: dict[tuple, Finding] = {}
     types = {p.name for p in c.task.domain.predicates if p.is_type}
@@ -157,7 +159,7 @@ def _full_statics(c: Caller, o: Outcome) -> tuple[Finding, ...]:
         lit = ground_effect(c.virtual.by_name[s.action], s.args)
         step = _needing(c, plan[i + 1 :], lit)
         for f in check(c.task, c.task.domain.actions, (lit,), depth=1).findings:
-            if any(a.pred not in types for a in f.unmet):
+            if f.unmet and all(a.pred not in types for a in f.unmet):
                 by = None if step is None else f"{step.action}({','.join(step.args)})"
                 f = replace(f, needed_by=by)
                 found.setdefault((f.unmet, f.achiever, f.needed), f)
