@@ -90,11 +90,9 @@ def _unproduced(task: Task, facts, v: Action, join) -> list[tuple[str, ...]]:
             if atom.pred == pred and pos == positive:
                 for case in cases:  # some case of the precondition admits it
                     admits.append(admitted(atom.args, case, statics, facts, objects))
-                    found = None if joined is None else _produced(atom.args, case, statics, join)
-                    if found is None:
-                        joined = None  # past the join's budget: the goal's atoms as others
-                    elif joined is not None:
-                        joined |= found
+                    if joined is not None:  # None past the join's budget: as other atoms
+                        found = _produced(atom.args, case, statics, join)
+                        joined = None if found is None else joined | found
     # the atoms the virtual action's requirement allows (its unary statics), as a product
     required = admitted(
         tuple(Var(p) for p in v.params), tuple(conjuncts(v.precondition)), statics, facts, objects

@@ -172,9 +172,13 @@ def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:
     """Drop the achievers blocked by a PDDL type (`unload(van1, ...)` needs `parcel(van1)`:
     it never applies to that kind of object, whatever else it lacks) where another finding
     names facts that could be added; a type is no fact a modeller forgets."""
+    return without_types(findings, task) or tuple(findings)
+
+
+def without_types(findings, task: Task) -> tuple[Finding, ...]:
+    """The findings whose unmet atoms are facts that could be added: none is a type."""
     types = {p.name for p in task.domain.predicates if p.is_type}
-    facts = [f for f in findings if f.unmet and all(a.pred not in types for a in f.unmet)]
-    return tuple(facts or findings)
+    return tuple(f for f in findings if f.unmet and all(a.pred not in types for a in f.unmet))
 
 
 class _Context:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from ..dsl.syntax import Atom, Not, Var, atoms_of
 from ..engines import Outcome, Step
 from ..model import FULL, SEMI
-from ..static_check import Finding, check, without_achiever
+from ..static_check import Finding, check, without_achiever, without_types
 from ..virtual import ground_effect
 from .calls import Attempt, Caller
 from .checks import minimise, without_full
@@ -152,17 +152,15 @@ def _full_statics(c: Caller, o: Outcome) -> tuple[Finding, ...]:
     it lacks."""
     plan = o.plan or ()
     found: dict[tuple, Finding] = {}
-    types = {p.name for p in c.task.domain.predicates if p.is_type}
     for i, s in enumerate(plan):
         if _kind(c, s.action) != FULL:
             continue
         lit = ground_effect(c.virtual.by_name[s.action], s.args)
         step = _needing(c, plan[i + 1 :], lit)
-        for f in check(c.task, c.task.domain.actions, (lit,), depth=1).findings:
-            if f.unmet and all(a.pred not in types for a in f.unmet):
-                by = None if step is None else f"{step.action}({','.join(step.args)})"
-                f = replace(f, needed_by=by)
-                found.setdefault((f.unmet, f.achiever, f.needed), f)
+        by = None if step is None else f"{step.action}({','.join(step.args)})"
+        blocked = check(c.task, c.task.domain.actions, (lit,), depth=1).findings
+        for f in without_types(blocked, c.task):
+            found.setdefault((f.unmet, f.achiever, f.needed), replace(f, needed_by=by))
     return tuple(found.values())
 
 
