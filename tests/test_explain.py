@@ -120,6 +120,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "virtual_steps",
         "goal_list",
         "ring",
+        "reached_alone",
         "static_unmet",
         "unknown_achievers",
         "needed_for",

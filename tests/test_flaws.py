@@ -115,6 +115,9 @@ def test_scoring_a_report_against_a_flaw():
     assert score.names_flaw(action, found) == "no"
     negative = {"type": "add_effect", "predicate": "at", "positive": False}
     assert score.names_flaw(negative, found) == "no"
+    # a layout without a ring names the subgoal that the normal actions reach alone
+    alone = {"ring": None, "reached_alone": "not_occupied(seg1)", "virtual_steps": []}
+    assert score.causes(alone) == [("not_occupied", True, "not_occupied(seg1)")]
 
 
 def _prove(domain: Path, problem: Path) -> str:

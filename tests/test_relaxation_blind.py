@@ -45,6 +45,7 @@ def test_a_search_proves_no_plan_and_the_layout_is_named(name, run):
     assert first.status == "unsolvable" and first.stage == 0
     assert (e.status, e.stage, e.ring) == ("layout", 2, None)
     assert e.goal_list[-1] in REACHED_ALONE[name]
+    assert e.to_dict()["reached_alone"] == e.goal_list[-1]
     assert "can be reached with the normal actions alone" in e.text
     assert e.confirmed and e.minimal
     if mode == "fast":

@@ -29,6 +29,7 @@ CAUSE_KEYS = (
     "virtual_steps",
     "goal_list",
     "ring",
+    "reached_alone",
     "needed_for",
     "goal_subset",
     "no_action_for",
@@ -78,6 +79,7 @@ class Explanation:
     no_action: tuple[str, ...] = ()  # stage 3: literals no normal action makes so
     repair_search: Repairs = NO_REPAIRS  # how the repair search went, and what it found
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
+    reached_alone: str | None = None  # the layout's subgoal that normal actions reach alone
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -125,6 +127,7 @@ class Explanation:
             "virtual_steps": virtual(self.virtual_steps),
             "goal_list": list(self.goal_list),
             "ring": None if self.ring is None else list(self.ring),
+            "reached_alone": self.reached_alone,
             "needed_for": list(self.needed_for),
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "no_action_for": list(self.no_action),
@@ -177,6 +180,7 @@ def explanation(
         None if run.goal_subset is None else tuple(str(g) for g in run.goal_subset),
         tuple(str(g) for g in run.no_action),
         repairs,
+        reached_alone=None if run.reached_alone is None else show_goal(run.reached_alone),
     )
 
 

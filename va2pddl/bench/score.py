@@ -2,8 +2,9 @@
 gives as its cause, names_flaw(flaw, causes) scores them against what `va2pddl flaws`
 removed, and restores(flaw, repairs) says whether a verified repair puts it back.
 
-A cause is a virtual step's effect, a ring atom, a goal-subset atom, an unmet static atom
-(issue 10, section 4) or a literal that no action makes so (`no_action_for`). The plan's
+A cause is a virtual step's effect, a ring atom, the layout's subgoal that the normal
+actions reach alone (`reached_alone`), a goal-subset atom, an unmet static atom (issue 10,
+section 4) or a literal that no action makes so (`no_action_for`). The plan's
 normal steps and the goal list are no cause.
 """
 
@@ -37,7 +38,8 @@ def causes(report: dict) -> list[Cause]:
         if step.get("atom"):
             ((pred, _, atom),) = literals(step["atom"])
             out.append((pred, bool(step["positive"]), atom))
-    for text in [*(report.get("ring") or ()), *(report.get("goal_subset") or ())]:
+    alone = [report["reached_alone"]] if report.get("reached_alone") else []
+    for text in [*(report.get("ring") or ()), *alone, *(report.get("goal_subset") or ())]:
         out += literals(text)
     for text in [*report.get("static_unmet", ()), *report.get("no_action_for", ())]:
         out += literals(text)

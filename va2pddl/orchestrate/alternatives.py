@@ -2,8 +2,9 @@
 
 After a run, the ground virtual actions its plan used are switched off and the virtual
 stages run again (stage 0's "no plan" holds still), until a run names no literal that an
-earlier one did not (as a virtual step, a ring atom, a literal no action makes so or an
-unmet static fact), reaches no verdict, or k runs are made (issue 11, section 2).
+earlier one did not (as a virtual step, a ring atom, a subgoal reached alone, a literal no
+action makes so or an unmet static fact), reaches no verdict, or k runs are made (issue 11,
+section 2).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ def cause_literals(c: Caller, run: Run) -> set[Atom | Not]:
     """Every literal the run names as part of its cause."""
     out: set[Atom | Not] = set(used_literals(c, run)) | set(run.no_action)
     out |= {lit for g in run.ring or () for lit in g}
+    out |= set(run.reached_alone or ())
     out |= {a for f in run.findings for a in f.unmet}
     return out
 
