@@ -6,7 +6,7 @@ import json
 
 from va2pddl.cli import app
 
-from .conftest import template
+from .conftest import TEMPLATES, template
 
 
 def test_compile_writes_both_files(tmp_path, runner):
@@ -78,3 +78,26 @@ def test_engines_says_what_auto_means_for_explain(runner):
     result = runner.invoke(app, ["engines"])
     said = "for `explain` (--mode fast), lama+blind at stage 0 and greedy+symk after it"
     assert said in result.stdout and "(fd-greedy where up-symk is not installed)" in result.stdout
+
+
+def test_explain_tries_statically_blocked_atoms_last_when_told(runner):
+    """No road leads into the market, so at(van1, market) is statically blocked: with
+    `--blocked-last` each goal-list call is made first without its semi virtual action,
+    which is taken when no plan exists otherwise; by default the calls are as before. The
+    cause is the same."""
+    roads = TEMPLATES / "pddl/roads"
+    args = ["explain", str(roads / "domain.pddl"), str(roads / "problem_no_way.pddl")]
+    args += ["-f", "json", "--repairs", "0"]
+    goals = {}
+    for flag in ("--blocked-last", "--prune"):
+        result = runner.invoke(app, [*args, flag])
+        assert result.exit_code == 0, result.output
+        data = json.loads(result.stdout)
+        assert data["status"] == "static_unmet" and data["static_unmet"] == ["road(?a,market)"]
+        goals[flag] = [c["goal"] for c in data["calls"] if c["stage"] == 2]
+    assert goals["--blocked-last"][:3] == [
+        "at(crate1,market) [pruned, blocked atoms off]",
+        "at(crate1,market) [blocked atoms off]",
+        "at(crate1,market)",
+    ]
+    assert not any("blocked" in g for g in goals["--prune"])

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from va2pddl import api
-from va2pddl.ground_kinds import ground_kinds
+from va2pddl.ground_kinds import blocked_atoms, ground_kinds
 from va2pddl.virtual import UNPRODUCED_PREFIX
 
 from .conftest import TEMPLATES, load
@@ -59,6 +59,16 @@ def test_a_goal_atom_no_ground_action_adds_is_a_lack_of_action_with_its_static_b
     assert "no action makes at(van1, market) true" in e.text
     assert "drive(van1, ?a, market) cannot be done for any ?a because road(?a, market)" in e.text
     assert any(c.literal.pred == "road" for r in e.repairs for c in r.changes)
+
+
+def test_an_atom_that_static_facts_block_for_its_kind_is_blocked():
+    """No road leads into the market: at(van1, market) is added by drive for vans, yet by
+    no grounding whose static preconditions are facts. The crate's atoms are not blocked
+    (unload's static preconditions are types), nor the van's at the farm (a road leads
+    there from the market)."""
+    task = api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl")
+    new, vset = ground_kinds(task, api.virtual(task))
+    assert {str(a) for a in blocked_atoms(new, vset)} == {"at(van1,market)"}
 
 
 def test_past_its_join_budget_a_goal_atom_is_admitted_by_kinds(monkeypatch, tmp_path):

@@ -16,7 +16,7 @@ from va2pddl.engines.solve import _valid
 from va2pddl.errors import PlannerChoiceError
 from va2pddl.orchestrate import stages
 from va2pddl.reach import Relaxed
-from va2pddl.virtual import ALLOWED_PREFIX, DISABLED_PREFIX, disable
+from va2pddl.virtual import ALLOWED_PREFIX, DISABLED_PREFIX, SPARE, disable
 
 from .conftest import load
 
@@ -204,10 +204,51 @@ def test_an_inconclusive_minimise_call_keeps_the_step_and_says_so():
             plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
             Outcome("timeout", "fake"),
             NO,  # the other step is needed
+            NO,  # and no single virtual step does it
         ],
         planner="fd-greedy",
     )
     assert r.minimal is False and len(r.plan) == 5 and r.confirmed
+
+
+def test_two_needed_virtual_steps_give_way_to_one_that_does_it_alone():
+    """A greedy plan's two full steps are each needed beside the other, yet one full step
+    alone does it: a call where a token `va_spare` lets one virtual step be taken finds
+    that plan, and it is the one reported (the paper's costs would never pay for two)."""
+    r, fake = run(
+        "rooms-case1",
+        [
+            NO,
+            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+            NO,  # without full_d_doorStatus(door12, closed)
+            NO,  # without full_e_doorStatus(door12, opened)
+            plan(*CASE1, optimal=False),  # one virtual step at most
+        ],
+        planner="fd-greedy",
+    )
+    assert [c.purpose for c in r.calls] == ["stage", "stage", "minimise", "minimise", "minimise"]
+    one = fake.seen[4]
+    virtual = [a for a in one.actions if a.name.startswith("full_")]
+    assert virtual and all(SPARE in str(a.preconditions) for a in virtual)
+    assert all(SPARE in str(a.effects) for a in virtual)
+    assert not any(SPARE in str(a.preconditions) for a in one.actions if a not in virtual)
+    assert r.verdict == "lack_of_action" and r.minimal and r.plan == plan(*CASE1).plan
+    assert r.calls[-1].goal.endswith("[one virtual step]")
+
+
+def test_no_single_virtual_step_keeps_the_plan_with_two():
+    r, _ = run(
+        "rooms-case1",
+        [
+            NO,
+            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+            NO,
+            NO,
+            NO,  # no plan with one virtual step
+        ],
+        planner="fd-greedy",
+    )
+    assert r.minimal and len(r.plan) == 5
 
 
 def test_a_planner_that_ignores_costs_plans_stage_0_only():
@@ -331,6 +372,39 @@ def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypa
     pruned = fake.seen[1]
     facts = {str(f) for f, v in pruned.explicit_initial_values.items() if v.is_true()}
     assert f"{DISABLED_PREFIX}semi_e_robAt(room4)".lower() in {f.lower() for f in facts}
+
+
+def test_statically_blocked_atoms_are_tried_last(monkeypatch):
+    """With `blocked_last`, a goal-list call goes first without the semi virtual actions of
+    statically blocked atoms, pruned and then whole, and takes them only where neither try
+    finds a plan; a plan that needs one is no plan of those tries."""
+    _reaching(monkeypatch, frozenset())
+    blocked = frozenset([atom("robAt(room4)")])
+    monkeypatch.setattr(orch.calls, "blocked_atoms", lambda task, vset: blocked)
+    answers = [NO, NO, NO, plan(*TO_5), plan(*TO_4), NO]
+    r, fake = run("rooms-case2", answers, prune=True, blocked_last=True)
+    assert r.verdict == "layout" and r.ring == ((atom("robAt(room5)"),), (atom("robAt(room4)"),))
+    assert [(c.goal, c.purpose) for c in r.calls] == [
+        ("robAt(room5)", "stage"),
+        ("(relaxed reachability)", "reachability"),
+        ("robAt(room5) [pruned, blocked atoms off]", "stage"),
+        ("robAt(room5) [blocked atoms off]", "unpruned"),
+        ("robAt(room5)", "unpruned"),
+        ("robAt(room4) [pruned, blocked atoms off]", "stage"),
+        ("robAt(room4)", "minimise"),
+    ]
+    for problem in fake.seen[1:3]:
+        assert not _valid(problem, _instances(problem, plan(*TO_5).plan))
+    assert _valid(fake.seen[3], _instances(fake.seen[3], plan(*TO_5).plan))
+
+
+def _instances(problem, steps):
+    return SequentialPlan(
+        [
+            ActionInstance(problem.action(s.action), tuple(problem.object(a) for a in s.args))
+            for s in steps
+        ]
+    )
 
 
 def test_pruning_switches_off_semi_virtual_actions_only(monkeypatch):

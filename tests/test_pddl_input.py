@@ -286,3 +286,18 @@ def test_an_achiever_blocked_by_a_type_alone_is_no_cause():
     d = TEMPLATES / "pddl/logistics/domain.pddl"
     e = api.explain(api.load(d, TEMPLATES / "pddl/logistics/problem_no_city.pddl"))
     assert e.status == "static_unmet" and e.static_unmet == ("in-city(office2,?c)",)
+    assert e.goal_list[-1] == "at(truck1,office2)"
+
+
+def test_without_statically_blocked_atoms_no_cause_then_with_them():
+    """at(truck1, office2) is statically blocked (office2 is in no city): with
+    --blocked-last the goal list goes without it, takes truck2 (stuck at office2) and ends
+    with no cause; the virtual stages then run again with it and find the missing fact."""
+    d = TEMPLATES / "pddl/logistics/domain.pddl"
+    task = api.load(d, TEMPLATES / "pddl/logistics/problem_no_city.pddl")
+    e = api.explain(task, blocked_last=True)
+    assert e.status == "static_unmet" and e.static_unmet == ("in-city(office2,?c)",)
+    assert "without the statically blocked atoms the goal list found no cause" in e.notes
+    goals = [c.goal for c in e.calls if c.stage == 2]
+    assert goals[0].endswith("[pruned, blocked atoms off]")
+    assert goals[-1] == "at(truck1,office2)"

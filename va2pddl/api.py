@@ -132,6 +132,7 @@ def explain(
     alternatives: int = 1,
     share: bool | None = None,
     prover: bool = True,
+    blocked_last: bool = False,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -148,7 +149,9 @@ def explain(
     (orchestrate/alternatives.py). `share`: the goal-list calls search one translation
     (engines/sas.py); None: where pruning found at least defaults.SHARE_ATOMS atoms.
     `prover`: under `auto` in the fast mode, SymK beside fd-greedy (`greedy+symk`) where
-    up-symk is installed; False: fd-greedy alone.
+    up-symk is installed; False: fd-greedy alone. `blocked_last`: with pruning, a first
+    goal-list try without the semi virtual actions of statically blocked atoms
+    (ground_kinds.blocked_atoms); off by default (README, "Statically blocked atoms last").
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -171,6 +174,7 @@ def explain(
         call_timeout,
         progress,
         prune=(mode == "fast") if prune is None else prune,
+        blocked_last=bool(blocked_last),
         max_checks=max_checks,
         goal_subset=goal_subset,
         share=share if solver is solve else False,

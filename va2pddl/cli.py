@@ -305,6 +305,16 @@ def explain_cmd(
             show_default=False,
         ),
     ] = None,
+    blocked_last: Annotated[
+        bool,
+        typer.Option(
+            "--blocked-last",
+            help="With pruning, first try each goal-list call without the semi virtual "
+            "actions of atoms that static facts block (no grounding of an action that adds "
+            "one has its static preconditions); off by default.",
+            show_default=False,
+        ),
+    ] = False,
     share: Annotated[
         bool | None,
         typer.Option(
@@ -402,6 +412,7 @@ def explain_cmd(
                 progress=progress,
                 mode=mode.value,
                 prune=prune,
+                blocked_last=blocked_last,
                 share=share,
                 max_checks=max_checks,
                 goal_subset=goal_subset,

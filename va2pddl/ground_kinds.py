@@ -69,20 +69,58 @@ def ground_kinds(task: Task, vset: VirtualSet) -> tuple[Task, VirtualSet]:
 
 def _unproduced(task: Task, facts, v: Action, join) -> list[tuple[str, ...]]:
     """The groundings of v's target that its requirement allows and no action adds."""
-    assert v.target is not None
-    statics = {p.name for p in task.domain.predicates if p.static}
-    objects = task.objects
+    assert task.problem is not None and v.target is not None
     pred, positive = v.target.predicate, v.target.positive
-    # where each producer admits the arguments; for the goal's atoms, the argument tuples
-    # of its groundings whose static preconditions are facts, where that join is small
-    assert task.problem is not None
     goal = {
         tuple(str(x) for x in atom.args)
         for g in task.problem.goal
         for atom, pos in atoms_of(g)
         if atom.pred == pred and pos == positive
     }
-    joined: set[tuple[str | None, ...]] | None = set() if goal else None
+    found = _producers(task, facts, v, join, joined=bool(goal))
+    if found is None:
+        return []
+    required, by_kinds, covered = found
+    return [
+        args
+        for args in product(*(sorted(r) for r in required))
+        if not by_kinds(args) or (covered is not None and args in goal and not covered(args))
+    ]
+
+
+def blocked_atoms(task: Task, vset: VirtualSet) -> frozenset[Atom]:
+    """The atoms of the positive semi virtual actions that some action adds for their kind
+    of objects, yet through no grounding whose static preconditions are facts: no card may
+    be stacked there, no slow lift serves that floor. A virtual step for one changes what
+    the task fixes; with `blocked_last` a goal-list call goes without them first (README,
+    "Statically blocked atoms last"). Empty for a schema past MAX_ATOMS or JOIN_STEPS."""
+    facts = facts_by_predicate(task.problem) if task.problem is not None else {}
+    join = static_join(task)
+    out: set[Atom] = set()
+    for v in vset.semi:
+        assert v.target is not None
+        if not v.target.positive:
+            continue
+        found = _producers(task, facts, v, join, joined=True)
+        if found is None or found[2] is None:
+            continue
+        required, by_kinds, covered = found
+        for args in product(*(sorted(r) for r in required)):
+            if by_kinds(args) and not covered(args):
+                out.add(Atom(v.target.predicate, tuple(Const(a) for a in args)))
+    return frozenset(out)
+
+
+def _producers(task: Task, facts, v: Action, join, joined: bool):
+    """For v's target: the objects its requirement allows at each argument, a test of
+    whether some producer admits an argument tuple by kinds, and (with `joined`) a test of
+    whether one admits it through a grounding whose static preconditions are facts (None
+    past the join's budget). None when the atoms the requirement allows exceed MAX_ATOMS."""
+    assert v.target is not None
+    statics = {p.name for p in task.domain.predicates if p.static}
+    objects = task.objects
+    pred, positive = v.target.predicate, v.target.positive
+    found: set[tuple[str | None, ...]] | None = set() if joined else None
     admits = []
     for a in task.domain.actions:
         cases = dnf(a.precondition) or [()]
@@ -90,9 +128,9 @@ def _unproduced(task: Task, facts, v: Action, join) -> list[tuple[str, ...]]:
             if atom.pred == pred and pos == positive:
                 for case in cases:  # some case of the precondition admits it
                     admits.append(admitted(atom.args, case, statics, facts, objects))
-                    if joined is not None:  # None past the join's budget: as other atoms
-                        found = _produced(atom.args, case, statics, join)
-                        joined = None if found is None else joined | found
+                    if found is not None:  # None past the join's budget: by kinds alone
+                        more = _produced(atom.args, case, statics, join)
+                        found = None if more is None else found | more
     # the atoms the virtual action's requirement allows (its unary statics), as a product
     required = admitted(
         tuple(Var(p) for p in v.params), tuple(conjuncts(v.precondition)), statics, facts, objects
@@ -101,18 +139,12 @@ def _unproduced(task: Task, facts, v: Action, join) -> list[tuple[str, ...]]:
     for r in required:
         size *= len(r)
     if size > MAX_ATOMS:
-        return []
+        return None
 
-    def admitted_by_kinds(args: tuple[str, ...]) -> bool:
+    def by_kinds(args: tuple[str, ...]) -> bool:
         return any(all(x in e for x, e in zip(args, ext, strict=True)) for ext in admits)
 
-    covered = _covered_by(joined or set())
-    return [
-        args
-        for args in product(*(sorted(r) for r in required))
-        if not admitted_by_kinds(args)
-        or (joined is not None and args in goal and not covered(args))
-    ]
+    return required, by_kinds, None if found is None else _covered_by(found)
 
 
 def _produced(args, case, statics, join) -> set[tuple[str | None, ...]] | None:

@@ -24,7 +24,9 @@ ALLOWED_PREFIX = "va_allowed_"
 UNPRODUCED_PREFIX = "va_unproduced_"
 #: prefix of the static predicate of the groundings the relaxation does not reach (`prune`)
 UNREACHED_PREFIX = "va_unreached_"
-RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX, UNREACHED_PREFIX)
+#: the 0-ary dynamic predicate that lets a plan take one virtual step at most (`at_most_one`)
+SPARE = "va_spare"
+RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX, UNREACHED_PREFIX, SPARE)
 
 #: a ground virtual action: its name and arguments
 Ground = tuple[str, tuple[str, ...]]
@@ -303,6 +305,21 @@ def allow_only(
         )
     kept = tuple(v for v in virtual if v.name in facts)
     return _guard(task, kept, ALLOWED_PREFIX, set(facts), facts, negated=False)
+
+
+def at_most_one(task: Task, virtual: tuple[Action, ...]) -> tuple[Task, tuple[Action, ...]]:
+    """Let a plan take at most one of the `virtual` steps: a dynamic token `va_spare`,
+    true at the start, that each of them needs and deletes (the re-checks ask with it
+    whether one virtual step does what a plan did with several)."""
+    assert task.problem is not None
+    token = Atom(SPARE, ())
+    actions = tuple(
+        replace(v, precondition=And((v.precondition, token)), effects=(*v.effects, Del(token)))
+        for v in virtual
+    )
+    domain = replace(task.domain, predicates=(*task.domain.predicates, Predicate(SPARE, 0, False)))
+    problem = replace(task.problem, init=(*task.problem.init, token))
+    return Task(domain, problem), actions
 
 
 def _guard(task, virtual, prefix, names, facts, negated: bool):

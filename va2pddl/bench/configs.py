@@ -14,6 +14,7 @@ class Config:
     prune: bool | None = None  # None: the mode's default (on in the fast mode)
     repairs: int | None = None  # the repair search's calls; None: explain's default
     prover: bool = True  # SymK beside fd-greedy in the fast mode (api.explain)
+    blocked_last: bool = False  # statically blocked atoms last (api.explain)
 
 
 CONFIGS: dict[str, Config] = {
@@ -47,6 +48,14 @@ CONFIGS: dict[str, Config] = {
             "fast",
             "the default with fd-greedy alone at the stages with virtual actions",
             prover=False,
+        ),
+        Config(
+            "blocked-last",
+            "auto",
+            "fast",
+            "the default with the goal-list calls first tried without the semi virtual "
+            "actions of statically blocked atoms (--blocked-last)",
+            blocked_last=True,
         ),
         Config(
             "fast-unpruned",

@@ -47,6 +47,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
             prune=cfg.prune,
             repair=bounds,
             prover=cfg.prover,
+            blocked_last=cfg.blocked_last,
         )
     except Va2pddlError as err:
         return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}

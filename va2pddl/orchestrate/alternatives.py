@@ -53,7 +53,15 @@ def alternatives(c: Caller, first: Run, k: int) -> list[Run]:
             c.virtual.c,
             c.virtual.n,
         )
-        caller = replace(caller, task=task, virtual=vset, calls=[], goal_subset=False, _pruned=None)
+        caller = replace(
+            caller,
+            task=task,
+            virtual=vset,
+            calls=[],
+            goal_subset=False,
+            _pruned=None,
+            _unblocked=None,
+        )
         c.progress(f"alternative {len(runs) + 2}: without {', '.join(map(str, new))}")
         run = orchestrate(caller, Found(goal_list=(goal,), goal=goal))
         cause = cause_literals(caller, run)

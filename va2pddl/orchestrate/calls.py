@@ -16,6 +16,7 @@ from ..defaults import MAX_CHECKS, SHARE_ATOMS
 from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import PLANNERS, Outcome, Planner, lead, sas
 from ..errors import PlannerChoiceError
+from ..ground_kinds import blocked_atoms
 from ..model import FULL, SEMI, Action, Task
 from ..pddl.build import to_up
 from ..reach import Relaxed, relaxed_model
@@ -24,6 +25,7 @@ from ..virtual import (
     VirtualSet,
     allow_only,
     asked_for,
+    at_most_one,
     disable,
     disabled_grounds,
     of_use,
@@ -32,6 +34,8 @@ from ..virtual import (
 from .run import Call, Goal, show_goal
 
 Solver = Callable[[UPProblem, Planner, "float | None"], Outcome]
+#: a task and the virtual actions its calls may take
+Base = tuple[Task, tuple[Action, ...]]
 
 #: the goal recorded for the relaxed-reachability run of `prune` (no planner call)
 REACHABILITY = "(relaxed reachability)"
@@ -73,6 +77,9 @@ class Caller:
     # Switch off the semi X_e_s whose s the normal actions reach in the delete relaxation
     # (reach.py); a pruned call that finds no plan is made again without the pruning.
     prune: bool = False
+    # With pruning, a first try before the pruned one without the semi virtual actions of
+    # statically blocked atoms too (ground_kinds.blocked_atoms), where there are some.
+    blocked_last: bool = False
     max_checks: int = MAX_CHECKS
     # Before the virtual stages, find the goal atoms that fail together (subset.py).
     goal_subset: bool = False
@@ -84,6 +91,7 @@ class Caller:
     calls: list[Call] = field(default_factory=list)
     _start: float = field(default_factory=time.perf_counter)
     _pruned: tuple[Task, tuple[Action, ...]] | None = None
+    _unblocked: tuple[tuple[Base, Base] | None] | None = None
     _translated: dict = field(default_factory=dict)
     _reached: tuple[Relaxed | None] | None = None  # reach.py's answer, once known
 
@@ -93,17 +101,27 @@ class Caller:
         self, stage: int, kinds: tuple[str, ...], goal: Goal, disable_goal: bool, purpose="stage"
     ) -> Attempt:
         """One call for goal g with the virtual actions of `kinds`: pruned first where
-        pruning is on, and again without it if the pruned call finds no plan. With
+        pruning is on, and again without it if the pruned call finds no plan; with
+        `blocked_last`, pruned and then whole without the statically blocked atoms, and
+        then the whole task, each where the one before found no plan. With
         `disable_goal`, the virtual actions whose effect is in g are off (Sec. 5.1 step 2)."""
-        bases = [(self.task, self.virtual.all)]
+        bases = [(self.task, self.virtual.all, "")]
         if self.prune and SEMI in kinds:
-            bases.insert(0, self._pruned_base(stage))
-        for i, (base, virtual) in enumerate(bases):
+            unblocked = self._unblocked_bases(stage)
+            if unblocked is None:
+                bases.insert(0, (*self._pruned_base(stage), " [pruned]"))
+            else:
+                first, then = unblocked
+                bases[:0] = [
+                    (*first, " [pruned, blocked atoms off]"),
+                    (*then, " [blocked atoms off]"),
+                ]
+        for i, (base, virtual, shown) in enumerate(bases):
             task, actions = self._task_for(kinds, goal, base, virtual, disable_goal)
             pruned = i < len(bases) - 1
             tag = "unpruned" if i > 0 and purpose == "stage" else purpose
             via = self._shared(stage, kinds, goal, base, virtual) if disable_goal else None
-            outcome = self.call(stage, goal, task, actions, tag, " [pruned]" if pruned else "", via)
+            outcome = self.call(stage, goal, task, actions, tag, shown, via)
             if pruned and outcome.status == "solved":
                 # optimal in the pruned task only: a switched-off semi step might be cheaper
                 outcome = replace(outcome, optimal=False)
@@ -123,6 +141,26 @@ class Caller:
         via = self._shared_restricted(stage, goal, allowed)
         o = self.call(stage, goal, task, self.task.domain.actions + kept, purpose, via=via)
         return replace(o, optimal=False)  # optimal among the allowed steps only
+
+    def one_step(self, stage: int, goal: Goal, kind: str, disable_goal: bool) -> Outcome:
+        """A re-check call for g with the normal actions and at most one virtual step, of
+        `kind` (`virtual.at_most_one`), from the pruned set where pruning is on: does one
+        virtual step do what a plan did with several? Only its plan is taken (a "no plan"
+        of the pruned set proves nothing), so no unpruned call follows. With
+        `blocked_last`, the statically blocked atoms are off as in a goal-list call's
+        first try."""
+        unblocked = self._unblocked_bases(stage) if self.prune else None
+        if unblocked is not None:
+            base, virtual = unblocked[0]
+        else:
+            base, virtual = (
+                self._pruned_base(stage) if self.prune else (self.task, self.virtual.all)
+            )
+        task, actions = self._task_for((kind,), goal, base, virtual, disable_goal)
+        normal = len(self.task.domain.actions)
+        task, one = at_most_one(task, actions[normal:])
+        o = self.call(stage, goal, task, actions[:normal] + one, "minimise", " [one virtual step]")
+        return replace(o, optimal=False)  # optimal among the one-step plans only
 
     def checks_left(self) -> int:
         return self.max_checks - sum(c.purpose in ("minimise", "recheck") for c in self.calls)
@@ -298,6 +336,32 @@ class Caller:
                 full = tuple(a for a in self.virtual.all if a.kind == FULL)
                 self._pruned = (task, full + semi)
         return self._pruned
+
+    def _unblocked_bases(self, stage: int) -> tuple[Base, Base] | None:
+        """With `blocked_last`, the pruned task and the whole one, each with the semi virtual
+        actions of statically blocked atoms off (ground_kinds.blocked_atoms), once for the
+        run: a goal-list call tries them in this order before the whole task. None where
+        no atom is blocked, or on a large task (at least SHARE_ATOMS relaxed atoms), whose
+        calls share one translation of the pruned task (issue 13)."""
+        if not self.blocked_last:
+            return None
+        if self._unblocked is None:
+            self._unblocked = (None,)
+            reach = self._reach(stage)
+            if reach is not None and len(reach) < SHARE_ATOMS:
+                blocked = blocked_atoms(self.task, self.virtual) - reach
+                if blocked:
+                    full = tuple(a for a in self.virtual.all if a.kind == FULL)
+                    pruned, semi = prune(self.task, self.virtual.semi, reach | blocked)
+                    whole, semi_all = prune(self.task, self.virtual.semi, blocked)
+                    self._unblocked = (((pruned, full + semi), (whole, full + semi_all)),)
+                    self.progress(f"  {len(blocked)} atoms are statically blocked")
+        return self._unblocked[0]
+
+    def blocked_unused(self) -> bool:
+        """True when the goal-list calls went without some statically blocked atoms
+        (`blocked_last`), which a run with them could take."""
+        return self.blocked_last and self._unblocked is not None and self._unblocked[0] is not None
 
     def relaxed_proof(self, goal: Goal, purpose: str = "stage") -> Outcome | None:
         """A stage-0 answer without a planner where the relaxed model, computed before stage

@@ -5,7 +5,10 @@ than the paper's method would (issue 9).
   needless when a plan exists with the normal actions and the plan's other virtual steps
   only (no new one); that plan is kept instead. One pass in plan order gives a
   subset-minimal set when every "no plan" on the way is a proof: a step found needed
-  stays needed for every subset of the steps around it.
+  stays needed for every subset of the steps around it. Where several steps are left,
+  one more call asks whether a single virtual step of the same kind does it instead (a
+  greedy plan may take two where one would do, as the paper's costs would not), and
+  keeps that plan.
 - `without_full`: stage 2 again with the full virtual actions off, for a plan with a full
   step; a plan then means a layout problem alone.
 A cost-optimal plan needs neither: under the paper's step bound N it never pays C x N
@@ -51,11 +54,18 @@ def minimise(
     current, minimal = outcome, True
     tested: set[Ground] = set()
     dropped: list[Ground] = []
+    asked_one = False
     while True:
         steps = grounds(current.plan or (), c.virtual)
         todo = [g for g in steps if g not in tested]
         if not todo:
-            break
+            one = None if asked_one else _one_step(c, stage, goal, steps)
+            asked_one = True
+            if one is None:
+                break
+            dropped += [g for g in steps if g not in grounds(one.plan or (), c.virtual)]
+            current = one
+            continue
         v = todo[0]
         tested.add(v)
         rest = frozenset(steps) - {v}
@@ -71,6 +81,16 @@ def minimise(
         elif answer.status != "unsolvable":
             minimal = False  # no proof either way: v stays
     return Reduced(current, minimal, tuple(dropped))
+
+
+def _one_step(c: Caller, stage: int, goal: Goal, steps: list[Ground]) -> Outcome | None:
+    """A plan with one virtual step for what `steps` (two or more, of one kind: semi at
+    stage 2, full at stage 1) did, or None: none found, or no re-check left."""
+    kinds = {c.virtual.by_name[name].kind for name, _ in steps}
+    if len(steps) < 2 or len(kinds) != 1 or c.checks_left() <= 0:
+        return None
+    answer = c.one_step(stage, goal, kinds.pop(), disable_goal=stage == 2)
+    return answer if answer.status == "solved" else None
 
 
 def without_full(c: Caller, g: Goal, o: Outcome) -> tuple[Outcome, bool, str]:

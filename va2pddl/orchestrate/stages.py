@@ -237,15 +237,25 @@ def orchestrate(c: Caller, start: Found | None = None) -> Run:
     """Run the stages in order until one gives a verdict; from stage 1 on, with what
     `start` holds, when it is given (stage 0's "no plan" known already)."""
     found = start or Found()
+    after_0 = start
     for stage in STAGES:
         if start is not None and stage.number == 0:
             continue
+        if stage.number > 0 and after_0 is None:
+            after_0 = found
         if stage.skip(c):
             c.progress(f"stage {stage.number} ({stage.title}): skipped")
             continue
         c.progress(f"stage {stage.number} ({stage.title})")
         out = stage.run(c, found)
         if isinstance(out, Run):
+            if out.why is Why.NO_STATIC_CAUSE and c.blocked_unused() and after_0 is not None:
+                # the goal list without the statically blocked atoms found no cause: the
+                # virtual stages again with them, as without `blocked_last` (README)
+                said = "without the statically blocked atoms the goal list found no cause"
+                c.progress(f"{said}: the virtual stages again with them")
+                again = replace(after_0, notes=after_0.notes + (said,))
+                return orchestrate(replace(c, blocked_last=False), again)
             subset = found.subset.goal if found.subset is not None else None
             return replace(out, calls=tuple(c.calls), goal_subset=subset)
         found = out
