@@ -17,11 +17,24 @@ from va2pddl.bench.score import ATOM_FLAWS
 
 
 def main(folder: Path) -> int:
+    """A table per configuration of the run."""
     rows = json.loads((folder / "results.json").read_text(encoding="utf-8"))
     precision_file = folder / "precision.json"
-    precision = {}
+    found = {}
     if precision_file.exists():
-        precision = json.loads(precision_file.read_text(encoding="utf-8"))["summary"]
+        found = json.loads(precision_file.read_text(encoding="utf-8"))
+    configs = list(dict.fromkeys(r["config"] for r in rows))
+    for config in configs:
+        mine = [r for r in rows if r["config"] == config]
+        by_config = found.get("by_config", {})
+        precision = by_config.get(config, {}) if by_config else found.get("summary", {})
+        if len(configs) > 1:
+            print(f"\nconfiguration {config}:\n")
+        print(_table(mine, precision))
+    return 0
+
+
+def _table(rows: list[dict], precision: dict) -> str:
     flaws = list(dict.fromkeys(r["flaw"] for r in rows if r["flaw"]))
     head = ["flaw", "tasks", "names the predicate", "names the atom", "median wall s"]
     head += ["statuses", "causes real / checked (open)"]
@@ -44,8 +57,7 @@ def main(folder: Path) -> int:
             f"{p.get('real', 0)}/{checked} ({p.get('open', 0)})" if p else "-",
         ]
         lines.append("| " + " | ".join(str(c) for c in cells) + " |")
-    print("\n".join(lines))
-    return 0
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """How many of the causes a report lists are real, on a bench run of flawed tasks
 (`va2pddl flaws`, then `va2pddl bench DIR --out OUT`).
 
-    python3 benchmarks/precision.py OUT [--timeout S] [--max-causes K]
+    python3 benchmarks/precision.py OUT [--timeout S] [--max-causes K] [--config NAME]...
 
 For each run in OUT/results.json and each cause literal it lists (bench.score.causes), a
 cause is *real* when fixing that one literal lets the task be planned (issue 10, section 5):
@@ -69,43 +69,66 @@ def main() -> int:
     ap.add_argument("out", type=Path, help="the folder of a bench run on flawed tasks")
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds a check")
     ap.add_argument("--max-causes", type=int, default=8, help="causes checked a run")
+    ap.add_argument("--config", action="append", help="only the runs of this configuration")
     args = ap.parse_args()
     rows = json.loads((args.out / "results.json").read_text(encoding="utf-8"))
     suite = json.loads((args.out / "suite.json").read_text(encoding="utf-8"))
     tasks = {t["name"]: t for t in suite}
     checked: dict[str, dict] = {}
+    known: dict[tuple[str, str], str] = {}  # a task's cause is checked once for all configs
     for row in rows:
         if not row["flaw"] or not row["causes"]:
             continue
+        if args.config and row["config"] not in args.config:
+            continue
         t = tasks[row["task"]]
         task = api.load(t["domain"], t["problem"])
-        verdicts = {c: real(task, c, args.timeout) for c in row["causes"][: args.max_causes]}
-        checked[f"{row['task']} {row['config']}"] = {"flaw": row["flaw"], "causes": verdicts}
-        print(row["task"], verdicts, flush=True)
-    summary = {}
-    for flaw in dict.fromkeys(v["flaw"] for v in checked.values()):
-        verdicts = [x for v in checked.values() if v["flaw"] == flaw for x in v["causes"].values()]
-        decided = [x for x in verdicts if x != "open"]
-        summary[flaw] = {
-            "causes": len(verdicts),
-            "real": decided.count("real"),
-            "not_real": decided.count("not real"),
-            "open": len(verdicts) - len(decided),
-            "precision": round(decided.count("real") / len(decided), 3) if decided else None,
+        verdicts = {}
+        for c in row["causes"][: args.max_causes]:
+            if (row["task"], c) not in known:
+                known[row["task"], c] = real(task, c, args.timeout)
+            verdicts[c] = known[row["task"], c]
+        checked[f"{row['task']} {row['config']}"] = {
+            "flaw": row["flaw"],
+            "config": row["config"],
+            "causes": verdicts,
         }
-    everything = [x for v in checked.values() for x in v["causes"].values()]
-    decided = [x for x in everything if x != "open"]
-    summary["all"] = {
-        "causes": len(everything),
+        print(row["task"], verdicts, flush=True)
+    summary = _summary(checked.values())
+    configs = dict.fromkeys(v["config"] for v in checked.values())
+    by_config = {c: _summary([v for v in checked.values() if v["config"] == c]) for c in configs}
+    out = {
+        "command": vars(args) | {"out": args.out.name},
+        "summary": summary,
+        "by_config": by_config,
+        "runs": checked,
+    }
+    (args.out / "precision.json").write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    print(json.dumps(by_config, indent=1))
+    return 0
+
+
+def _figures(verdicts: list[str]) -> dict:
+    decided = [x for x in verdicts if x != "open"]
+    return {
+        "causes": len(verdicts),
         "real": decided.count("real"),
         "not_real": decided.count("not real"),
-        "open": len(everything) - len(decided),
+        "open": len(verdicts) - len(decided),
         "precision": round(decided.count("real") / len(decided), 3) if decided else None,
     }
-    out = {"command": vars(args) | {"out": args.out.name}, "summary": summary, "runs": checked}
-    (args.out / "precision.json").write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
-    print(json.dumps(summary, indent=1))
-    return 0
+
+
+def _summary(runs) -> dict:
+    """The figures per flaw type and over all, of the checked runs given."""
+    runs = list(runs)
+    flaws = dict.fromkeys(v["flaw"] for v in runs)
+    out = {
+        f: _figures([x for v in runs if v["flaw"] == f for x in v["causes"].values()])
+        for f in flaws
+    }
+    out["all"] = _figures([x for v in runs for x in v["causes"].values()])
+    return out
 
 
 if __name__ == "__main__":
