@@ -26,6 +26,16 @@ def atom(text: str) -> Atom:
     return Atom(pred, tuple(Const(a) for a in args.split(",")))
 
 
+def _instances(problem, steps):
+    """A plan of Steps as a UP plan of the problem's own actions and objects."""
+    return SequentialPlan(
+        [
+            ActionInstance(problem.action(s.action), tuple(problem.object(a) for a in s.args))
+            for s in steps
+        ]
+    )
+
+
 class Scripted:
     """Answers planner calls from a list, and records the problems it was given. Every
     scripted plan is replayed by UP's validator on the problem of its call, so that no test
@@ -39,11 +49,8 @@ class Scripted:
         self.seen.append(problem)
         answer = self.answers.pop(0)
         if answer.plan is not None:
-            steps = [
-                ActionInstance(problem.action(s.action), tuple(problem.object(a) for a in s.args))
-                for s in answer.plan
-            ]
-            assert _valid(problem, SequentialPlan(steps)), f"invalid scripted plan {answer.plan}"
+            steps = _instances(problem, answer.plan)
+            assert _valid(problem, steps), f"invalid scripted plan {answer.plan}"
         return replace(answer, planner=planner.name)
 
 
@@ -396,15 +403,6 @@ def test_statically_blocked_atoms_are_tried_last(monkeypatch):
     for problem in fake.seen[1:3]:
         assert not _valid(problem, _instances(problem, plan(*TO_5).plan))
     assert _valid(fake.seen[3], _instances(fake.seen[3], plan(*TO_5).plan))
-
-
-def _instances(problem, steps):
-    return SequentialPlan(
-        [
-            ActionInstance(problem.action(s.action), tuple(problem.object(a) for a in s.args))
-            for s in steps
-        ]
-    )
 
 
 def test_pruning_switches_off_semi_virtual_actions_only(monkeypatch):
