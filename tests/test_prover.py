@@ -11,6 +11,7 @@ import pytest
 
 from va2pddl import api
 from va2pddl.bench.flaws import variants
+from va2pddl.defaults import ONE_STEP_SECONDS
 from va2pddl.engines import PLANNERS, lead
 from va2pddl.engines.registry import installed
 
@@ -50,8 +51,13 @@ def test_symk_proves_the_re_checks_where_fd_greedy_searches_for_long(tmp_path):
     (tmp_path / "problem.pddl").write_text(v.problem)
     e = api.explain(api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl"), timeout=60)
     assert e.status != "unexplained", e.text
-    checks = [c for c in e.calls if c.purpose == "minimise"]
+    minimise = [c for c in e.calls if c.purpose == "minimise"]
+    checks = [c for c in minimise if not c.goal.endswith("[one virtual step]")]
     assert checks and all(c.status == "unsolvable" for c in checks)
     assert {c.planner for c in checks} == {"symk-opt"}
+    # the call that asks for one virtual step instead of the two left is bounded: fd-greedy
+    # took 21 s to find that plan here
+    for c in (c for c in minimise if c not in checks):
+        assert c.seconds < ONE_STEP_SECONDS + 3 and c.status in ("solved", "timeout")
     # the plans that decide are fd-greedy's: SymK only proves
     assert {c.planner for c in e.calls if c.status == "solved" and c.stage > 0} == {"fd-greedy"}

@@ -29,6 +29,9 @@ SOLVABLE = (ROOMS / "solvable.va").read_text()
 CASE2 = (ROOMS / "case2.va").read_text()
 #: a corridor whose explanation takes several seconds: a run to interrupt
 SLOW = corridor_world(40).problem
+#: one whose explanation takes far longer than the 2 s limit of the time-limit test (a
+#: 40-room one took 3 to 4 s, and once ended in time on a warm machine)
+SLOWER = corridor_world(80).problem
 MAX_BYTES = 200_000
 
 #: what a process of a run looks like on its command line
@@ -308,7 +311,7 @@ def test_the_time_limit_ends_a_run_with_an_honest_verdict():
     s = Server("--slots", "1", "--time-limit", "2")
     try:
         start = time.monotonic()
-        r = _solve(s, SLOW, timeout=60)
+        r = _solve(s, SLOWER, timeout=60)
         seconds = time.monotonic() - start
     finally:
         s.stop()

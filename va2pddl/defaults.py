@@ -19,6 +19,10 @@ SHARE_ATOMS = 50_000
 #: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
 #: the full virtual actions) when --max-checks is not given
 MAX_CHECKS = 12
+#: seconds the re-check that asks for one virtual step instead of several may take: it only
+#: refines a plan that already decides (orchestrate/checks.py); on an elevators task fd-greedy
+#: took 21 s to find such a plan, for a cause no better than the greedy plan's
+ONE_STEP_SECONDS = 5.0
 
 #: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
 #: repairs are wanted

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 from unified_planning.model import Problem as UPProblem
 
-from ..defaults import MAX_CHECKS, SHARE_ATOMS
+from ..defaults import MAX_CHECKS, ONE_STEP_SECONDS, SHARE_ATOMS
 from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import PLANNERS, Outcome, Planner, lead, sas
 from ..errors import PlannerChoiceError
@@ -145,10 +145,10 @@ class Caller:
     def one_step(self, stage: int, goal: Goal, kind: str, disable_goal: bool) -> Outcome:
         """A re-check call for g with the normal actions and at most one virtual step, of
         `kind` (`virtual.at_most_one`), from the pruned set where pruning is on: does one
-        virtual step do what a plan did with several? Only its plan is taken (a "no plan"
-        of the pruned set proves nothing), so no unpruned call follows. With
-        `blocked_last`, the statically blocked atoms are off as in a goal-list call's
-        first try."""
+        virtual step do what a plan did with several? Within ONE_STEP_SECONDS; only its
+        plan is taken (a "no plan" of the pruned set proves nothing), so no unpruned call
+        follows. With `blocked_last`, the statically blocked atoms are off as in a
+        goal-list call's first try."""
         unblocked = self._unblocked_bases(stage) if self.prune else None
         if unblocked is not None:
             base, virtual = unblocked[0]
@@ -159,7 +159,10 @@ class Caller:
         task, actions = self._task_for((kind,), goal, base, virtual, disable_goal)
         normal = len(self.task.domain.actions)
         task, one = at_most_one(task, actions[normal:])
-        o = self.call(stage, goal, task, actions[:normal] + one, "minimise", " [one virtual step]")
+        tag = " [one virtual step]"
+        o = self.call(
+            stage, goal, task, actions[:normal] + one, "minimise", tag, within=ONE_STEP_SECONDS
+        )
         return replace(o, optimal=False)  # optimal among the one-step plans only
 
     def checks_left(self) -> int:
@@ -174,12 +177,15 @@ class Caller:
         purpose: str = "stage",
         tag: str = "",
         via: Solver | None = None,
+        within: float | None = None,
     ) -> Outcome:
-        """One planner call (by `via`, if given, else by the solver), recorded; a spent
-        time budget answers `timeout` unasked."""
+        """One planner call (by `via`, if given, else by the solver), recorded, within
+        `within` seconds if given; a spent time budget answers `timeout` unasked."""
         planner = self._planner(stage)
         shown = show_goal(goal) + tag
         limit = self._remaining()
+        if within is not None and (limit is None or within < limit):
+            limit = within
         if limit is not None and limit <= 0:
             outcome = Outcome("timeout", planner.name, reason="the total time limit was reached")
         else:
