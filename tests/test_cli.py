@@ -101,3 +101,10 @@ def test_explain_tries_statically_blocked_atoms_last_when_told(runner):
         "at(crate1,market)",
     ]
     assert not any("blocked" in g for g in goals["--prune"])
+
+
+def test_blocked_last_without_pruning_is_refused(runner):
+    d, p = template("rooms-case2")
+    result = runner.invoke(app, ["explain", str(d), str(p), "--mode", "naive", "--blocked-last"])
+    assert result.exit_code != 0 and "--blocked-last" in result.output
+    assert "needs pruning" in result.output and "Traceback" not in result.output

@@ -159,6 +159,12 @@ def explain(
         raise Va2pddlError(f"--max-checks must be at least 0, got {max_checks}")
     if alternatives < 1:
         raise Va2pddlError(f"--max must be at least 1, got {alternatives}")
+    pruning = (mode == "fast") if prune is None else prune
+    if blocked_last and not pruning:
+        raise Va2pddlError(
+            "--blocked-last orders the goal-list calls' pruned tries, so it needs pruning: "
+            "use the fast mode or --prune"
+        )
     vset = virtual(task, max_steps, no_virtual)
     first, p = _planners(task, vset, planner_name, mode, prover)
     user = task
@@ -173,8 +179,8 @@ def explain(
         timeout,
         call_timeout,
         progress,
-        prune=(mode == "fast") if prune is None else prune,
-        blocked_last=bool(blocked_last),
+        prune=pruning,
+        blocked_last=blocked_last,
         max_checks=max_checks,
         goal_subset=goal_subset,
         share=share if solver is solve else False,
