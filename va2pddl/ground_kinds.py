@@ -94,17 +94,18 @@ def blocked_atoms(task: Task, vset: VirtualSet) -> frozenset[Atom]:
     be stacked there, no slow lift serves that floor. A virtual step for one changes what
     the task fixes; with `blocked_last` a goal-list call goes without them first (README,
     "Statically blocked atoms last"). Empty for a schema past MAX_ATOMS or JOIN_STEPS."""
-    facts = facts_by_predicate(task.problem) if task.problem is not None else {}
+    assert task.problem is not None
+    facts = facts_by_predicate(task.problem)
     join = static_join(task)
     out: set[Atom] = set()
     for v in vset.semi:
         assert v.target is not None
-        if not v.target.positive:
-            continue
-        found = _producers(task, facts, v, join, joined=True)
-        if found is None or found[2] is None:
+        found = _producers(task, facts, v, join, joined=True) if v.target.positive else None
+        if found is None:
             continue
         required, by_kinds, covered = found
+        if covered is None:
+            continue  # past the join's budget: nothing is called blocked
         for args in product(*(sorted(r) for r in required)):
             if by_kinds(args) and not covered(args):
                 out.add(Atom(v.target.predicate, tuple(Const(a) for a in args)))

@@ -105,17 +105,7 @@ class Caller:
         `blocked_last`, pruned and then whole without the statically blocked atoms, and
         then the whole task, each where the one before found no plan. With
         `disable_goal`, the virtual actions whose effect is in g are off (Sec. 5.1 step 2)."""
-        bases = [(self.task, self.virtual.all, "")]
-        if self.prune and SEMI in kinds:
-            unblocked = self._unblocked_bases(stage)
-            if unblocked is None:
-                bases.insert(0, (*self._pruned_base(stage), " [pruned]"))
-            else:
-                first, then = unblocked
-                bases[:0] = [
-                    (*first, " [pruned, blocked atoms off]"),
-                    (*then, " [blocked atoms off]"),
-                ]
+        bases = self._bases(stage, kinds)
         for i, (base, virtual, shown) in enumerate(bases):
             task, actions = self._task_for(kinds, goal, base, virtual, disable_goal)
             pruned = i < len(bases) - 1
@@ -144,18 +134,12 @@ class Caller:
 
     def one_step(self, stage: int, goal: Goal, kind: str, disable_goal: bool) -> Outcome:
         """A re-check call for g with the normal actions and at most one virtual step, of
-        `kind` (`virtual.at_most_one`), from the pruned set where pruning is on: does one
-        virtual step do what a plan did with several? Within ONE_STEP_SECONDS; only its
-        plan is taken (a "no plan" of the pruned set proves nothing), so no unpruned call
-        follows. With `blocked_last`, the statically blocked atoms are off as in a
-        goal-list call's first try."""
-        unblocked = self._unblocked_bases(stage) if self.prune else None
-        if unblocked is not None:
-            base, virtual = unblocked[0]
-        else:
-            base, virtual = (
-                self._pruned_base(stage) if self.prune else (self.task, self.virtual.all)
-            )
+        `kind` (`virtual.at_most_one`), on the first task that a call of that kind tries
+        (`_bases`: the pruned one, and with `blocked_last` without the statically blocked
+        atoms): does one virtual step do what a plan did with several? Within
+        ONE_STEP_SECONDS; only its plan is taken (a "no plan" of a pruned task proves
+        nothing), so no later task is tried."""
+        base, virtual, _shown = self._bases(stage, (kind,))[0]
         task, actions = self._task_for((kind,), goal, base, virtual, disable_goal)
         normal = len(self.task.domain.actions)
         task, one = at_most_one(task, actions[normal:])
@@ -342,6 +326,26 @@ class Caller:
                 full = tuple(a for a in self.virtual.all if a.kind == FULL)
                 self._pruned = (task, full + semi)
         return self._pruned
+
+    def _bases(
+        self, stage: int, kinds: tuple[str, ...]
+    ) -> list[tuple[Task, tuple[Action, ...], str]]:
+        """The tasks a call with the virtual actions of `kinds` tries in order, each with
+        its virtual actions and the tag of its goal: pruned first where pruning is on and
+        semi ones are asked for (with `blocked_last`, pruned and then whole without the
+        statically blocked atoms), the whole task last."""
+        bases = [(self.task, self.virtual.all, "")]
+        if self.prune and SEMI in kinds:
+            unblocked = self._unblocked_bases(stage)
+            if unblocked is None:
+                bases.insert(0, (*self._pruned_base(stage), " [pruned]"))
+            else:
+                first, then = unblocked
+                bases[:0] = [
+                    (*first, " [pruned, blocked atoms off]"),
+                    (*then, " [blocked atoms off]"),
+                ]
+        return bases
 
     def _unblocked_bases(self, stage: int) -> tuple[Base, Base] | None:
         """With `blocked_last`, the pruned task and the whole one, each with the semi virtual
