@@ -133,6 +133,7 @@ def explain(
     share: bool | None = None,
     prover: bool = True,
     blocked_last: bool = False,
+    missing_facts: bool | None = None,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -152,6 +153,8 @@ def explain(
     up-symk is installed; False: fd-greedy alone. `blocked_last`: with pruning, a first
     goal-list try without the semi virtual actions of statically blocked atoms
     (ground_kinds.blocked_atoms); off by default (README, "Statically blocked atoms last").
+    `missing_facts`: after the verdict, the static facts whose addition gives a plan
+    (orchestrate/facts.py); None: on in the fast mode only.
     """
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
@@ -184,6 +187,7 @@ def explain(
         max_checks=max_checks,
         goal_subset=goal_subset,
         share=share if solver is solve else False,
+        missing_facts=(mode == "fast") if missing_facts is None else missing_facts,
     )
     run = orchestrate(caller)
     # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans

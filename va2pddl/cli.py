@@ -315,6 +315,16 @@ def explain_cmd(
             show_default=False,
         ),
     ] = False,
+    missing_facts: Annotated[
+        bool | None,
+        typer.Option(
+            "--missing-facts/--no-missing-facts",
+            help="After the verdict, find static facts that, added to the initial state, "
+            "give a plan (each fact one that some grounding of an action lacks alone); "
+            "default: on in the fast mode.",
+            show_default=False,
+        ),
+    ] = None,
     share: Annotated[
         bool | None,
         typer.Option(
@@ -413,6 +423,7 @@ def explain_cmd(
                 mode=mode.value,
                 prune=prune,
                 blocked_last=blocked_last,
+                missing_facts=missing_facts,
                 share=share,
                 max_checks=max_checks,
                 goal_subset=goal_subset,

@@ -23,6 +23,9 @@ MAX_CHECKS = 12
 #: refines a plan that already decides (orchestrate/checks.py); on an elevators task fd-greedy
 #: took 21 s to find such a plan, for a cause no better than the greedy plan's
 ONE_STEP_SECONDS = 5.0
+#: seconds each call of the search for missing static facts may take (orchestrate/facts.py):
+#: it runs after a verdict, so it may add to every run's wall time
+FACTS_SECONDS = 5.0
 
 #: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
 #: repairs are wanted

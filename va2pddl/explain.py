@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 from .dsl.syntax import Atom, Not, atom_of
 from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
-from .orchestrate import LIMITS, Call, Goal, Run, Why, show_goal
+from .orchestrate import LIMITS, Call, Goal, Missing, Run, Why, show_goal
 from .repair import NO_REPAIRS, Repair, Repairs
 from .static_check import show
 from .virtual import VirtualSet, ground_effect
@@ -34,6 +34,7 @@ CAUSE_KEYS = (
     "goal_subset",
     "no_action_for",
     "static_unmet",
+    "missing_facts",
     "repairs",
     "text",
 )
@@ -80,6 +81,7 @@ class Explanation:
     repair_search: Repairs = NO_REPAIRS  # how the repair search went, and what it found
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
     reached_alone: str | None = None  # the layout's subgoal that normal actions reach alone
+    missing: Missing | None = None  # static facts whose addition gives a plan
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -132,6 +134,14 @@ class Explanation:
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "no_action_for": list(self.no_action),
             "static_unmet": list(self.static_unmet),
+            "missing_facts": None
+            if self.missing is None
+            else {
+                "facts": [str(f) for f in self.missing.facts],
+                "planner": self.missing.planner,
+                "fewest": self.missing.fewest,
+                "minimal": self.missing.minimal,
+            },
             "repairs": [r.to_dict() for r in self.repairs],
             "repair_search": None
             if not self.repair_search.searched
@@ -181,6 +191,7 @@ def explanation(
         tuple(str(g) for g in run.no_action),
         repairs,
         reached_alone=None if run.reached_alone is None else show_goal(run.reached_alone),
+        missing=run.missing,
     )
 
 
@@ -266,7 +277,7 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
         if run.findings and not full:
             lines.append("and no action can make a ring atom true where it is needed:")
             lines += [f"  {line}" for line in _static(run)]
-    if run.verdict == "static_unmet":
+    if run.verdict == "static_unmet" and run.findings:
         lines.append("static precondition unmet:")
         lines += [f"  {line}" for line in _static(run)]
     if run.goal_list and run.verdict != "lack_of_action":
@@ -279,10 +290,29 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
             "state where it applies): "
             + ", ".join(str(s) + (f" (x{n})" if n > 1 else "") for s, n in semi)
         )
+    lines += _missing(run.missing)
     lines += [f"note: {n}" for n in run.notes]
     if run.unknown:
         lines.append("the static check did not finish for: " + ", ".join(map(spaced, run.unknown)))
     return lines
+
+
+def _missing(m: Missing | None) -> list[str]:
+    """`static facts missing: adding next(n0, n1) to the initial state gives a plan (...)`."""
+    if m is None:
+        return []
+    facts = " and ".join(spaced(f) for f in m.facts)
+    if m.fewest:
+        how = "no fewer facts do"
+    elif m.minimal:
+        how = "none of them can be left out; fewer others may do"
+    else:
+        how = "some of them may not be needed"
+    one = "fact" if len(m.facts) == 1 else "facts"
+    return [
+        f"static {one} missing: adding {facts} to the initial state gives a plan "
+        f"(found by {m.planner}; {how})"
+    ]
 
 
 def _no_action(lit: Atom | Not, need: str) -> str:

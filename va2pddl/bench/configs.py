@@ -15,6 +15,7 @@ class Config:
     repairs: int | None = None  # the repair search's calls; None: explain's default
     prover: bool = True  # SymK beside fd-greedy in the fast mode (api.explain)
     blocked_last: bool = False  # statically blocked atoms last (api.explain)
+    missing_facts: bool | None = None  # None: the mode's default (on in the fast mode)
 
 
 CONFIGS: dict[str, Config] = {
@@ -56,6 +57,13 @@ CONFIGS: dict[str, Config] = {
             "the default with the goal-list calls first tried without the semi virtual "
             "actions of statically blocked atoms (--blocked-last)",
             blocked_last=True,
+        ),
+        Config(
+            "no-missing-facts",
+            "auto",
+            "fast",
+            "the default without the search for missing static facts (--no-missing-facts)",
+            missing_facts=False,
         ),
         Config(
             "fast-unpruned",

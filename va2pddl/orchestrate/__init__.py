@@ -5,7 +5,7 @@ what one plan alone shows (one_plan.py)."""
 from .alternatives import alternatives, used_literals
 from .calls import MAX_CHECKS, REACHABILITY, TRANSLATION, Attempt, Caller, Solver, cost_aware
 from .one_plan import confirm, plan_verdict
-from .run import LIMITS, Call, Goal, Run, Why, show_goal
+from .run import LIMITS, Call, Goal, Missing, Run, Why, show_goal
 from .stages import MAX_GOALS, STAGES, Found, Stage, orchestrate
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "Caller",
     "Found",
     "Goal",
+    "Missing",
     "Run",
     "Solver",
     "Stage",

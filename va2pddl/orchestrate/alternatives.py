@@ -3,8 +3,8 @@
 After a run, the ground virtual actions its plan used are switched off and the virtual
 stages run again (stage 0's "no plan" holds still), until a run names no literal that an
 earlier one did not (as a virtual step, a ring atom, a subgoal reached alone, a literal no
-action makes so or an unmet static fact), reaches no verdict, or k runs are made (issue 11,
-section 2).
+action makes so, an unmet static fact or a missing one), reaches no verdict, or k runs are
+made (issue 11, section 2).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ def cause_literals(c: Caller, run: Run) -> set[Atom | Not]:
     out |= {lit for g in run.ring or () for lit in g}
     out |= set(run.reached_alone or ())
     out |= {a for f in run.findings for a in f.unmet}
+    out |= set(run.missing.facts if run.missing else ())
     return out
 
 
@@ -59,6 +60,7 @@ def alternatives(c: Caller, first: Run, k: int) -> list[Run]:
             virtual=vset,
             calls=[],
             goal_subset=False,
+            missing_facts=False,  # the same task's facts: the first run has asked already
             _pruned=None,
             _unblocked=None,
         )

@@ -81,6 +81,9 @@ def as_markdown(e: Explanation) -> str:
         out += ["", needs_svg(e)]
     if e.static_unmet:
         out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
+    if e.missing is not None:
+        facts = ", ".join(f"`{f}`" for f in e.missing.facts)
+        out += ["", f"Static facts whose addition gives a plan: {facts}"]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]

@@ -1,0 +1,244 @@
+"""Missing static facts (missing_facts.py, orchestrate/facts.py): the candidates, the task in
+which a plan may add them, the calls with a scripted planner, and, in the acceptance tests,
+the real planners on the bundled PDDL templates."""
+
+from __future__ import annotations
+
+import json
+
+from va2pddl import api
+from va2pddl import orchestrate as orch
+from va2pddl.cli import app
+from va2pddl.dsl.syntax import Atom, Const, Var
+from va2pddl.engines import PLANNERS, Outcome
+from va2pddl.missing_facts import (
+    FACT_PREFIX,
+    HAS_PREFIX,
+    MAY_PREFIX,
+    near_misses,
+    with_fact_actions,
+)
+from va2pddl.orchestrate import facts, stages
+from va2pddl.orchestrate.run import Run, Why
+from va2pddl.repair import Bounds
+
+from .conftest import TEMPLATES, template
+from .test_orchestrate import NO, Scripted, atom, plan
+
+PDDL = TEMPLATES / "pddl"
+NO_REPAIR = Bounds(0)
+NO_WAY = (PDDL / "roads" / "domain.pddl", PDDL / "roads" / "problem_no_way.pddl")
+NO_CITY = (PDDL / "logistics" / "domain.pddl", PDDL / "logistics" / "problem_no_city.pddl")
+#: the roads task without a road away from the depot, and a plan once road(depot, market)
+#: is added
+VIA_ROAD = (
+    "load(crate1, van1, depot)",
+    "va_fact_road(depot, market)",
+    "drive(van1, depot, market)",
+    "unload(crate1, van1, market)",
+)
+
+
+def roads_caller(answers, **kw):
+    task = api.load(*NO_WAY)
+    fake = Scripted(answers)
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"], **kw)
+    return c, fake
+
+
+# -- the candidates and the task ------------------------------------------------------
+
+
+def test_the_candidates_are_the_static_atoms_that_a_grounding_lacks_alone():
+    found = near_misses(api.load(*NO_WAY))
+    # drive(?v, ?a, ?b) needs road(?a, ?b) of two places: each pair of places that is no road
+    assert {str(a) for a in found.atoms} == {
+        "road(depot,depot)",
+        "road(depot,farm)",
+        "road(depot,market)",
+        "road(farm,farm)",
+        "road(farm,market)",
+        "road(market,market)",
+    }
+    assert not found.cut
+    # a fact already there is no candidate, and nor is a type
+    assert "road(market,farm)" not in {str(a) for a in found.atoms}
+    assert all(a.pred == "road" for a in found.atoms)
+
+
+def test_a_predicate_read_negated_gives_no_candidate(tmp_path):
+    domain = tmp_path / "d.pddl"
+    domain.write_text(
+        "(define (domain d) (:predicates (link ?a ?b) (wall ?a) (at ?a))"
+        " (:action go :parameters (?a ?b)"
+        "  :precondition (and (at ?a) (link ?a ?b) (not (wall ?b)))"
+        "  :effect (and (at ?b) (not (at ?a)))))"
+    )
+    problem = tmp_path / "p.pddl"
+    problem.write_text(
+        "(define (problem p) (:domain d) (:objects x y z)"
+        " (:init (at x) (link x y) (wall z)) (:goal (at z)))"
+    )
+    found = near_misses(api.load(domain, problem))
+    # wall is read negated: adding a wall fact could block a step, so it is never offered
+    assert found.atoms and all(a.pred == "link" for a in found.atoms)
+
+
+def test_a_predicate_that_alone_relates_many_objects_is_cut(monkeypatch):
+    monkeypatch.setattr("va2pddl.missing_facts.MAX_PER_OMISSION", 3)
+    found = near_misses(api.load(*NO_WAY))
+    assert found.atoms == () and found.cut
+
+
+def test_the_task_with_fact_actions_reads_the_copies():
+    task = api.load(*NO_WAY)
+    new, actions = with_fact_actions(task, (atom("road(depot,market)"),), 400)
+    assert new.problem is not None
+    init = {str(f) for f in new.problem.init}
+    # the copy holds every road fact, and the only candidate may be added
+    assert {HAS_PREFIX + "road(farm,depot)", MAY_PREFIX + "road(depot,market)"} <= init
+    drive = next(a for a in actions if a.name == "drive")
+    assert HAS_PREFIX + "road" in str(drive.precondition)
+    fact = actions[-1]
+    assert fact.name == FACT_PREFIX + "road" and fact.cost == 400 and fact.kind == "fact"
+
+
+# -- the calls, with a scripted planner -------------------------------------------------
+
+
+def test_one_fact_that_gives_a_plan_is_the_fewest():
+    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    missing, note = facts.missing_facts(c)
+    assert missing is not None and note == ""
+    assert missing.facts == (atom("road(depot,market)"),)
+    assert missing.fewest  # stage 0 proved that no plan exists without any
+    assert [(x.purpose, x.goal) for x in c.calls] == [
+        ("facts", "at(crate1,market) [one static fact added]")
+    ]
+
+
+def test_two_facts_are_reduced_one_at_a_time_and_not_called_the_fewest():
+    two = plan(
+        "load(crate1, van1, depot)",
+        "va_fact_road(depot, farm)",
+        "drive(van1, depot, farm)",
+        "va_fact_road(farm, market)",
+        "drive(van1, farm, market)",
+        "unload(crate1, van1, market)",
+        optimal=False,
+    )
+    # no single fact (scripted), two do; neither can be dropped
+    c, fake = roads_caller([NO, two, NO, NO])
+    missing, _ = facts.missing_facts(c)
+    assert missing is not None
+    assert missing.facts == (atom("road(depot,farm)"), atom("road(farm,market)"))
+    assert not missing.fewest and missing.minimal
+    assert [x.purpose for x in c.calls] == ["facts", "facts", "minimise", "minimise"]
+
+
+def test_a_cost_optimal_plan_with_facts_is_the_fewest():
+    two = plan(
+        "load(crate1, van1, depot)",
+        "va_fact_road(depot, farm)",
+        "drive(van1, depot, farm)",
+        "va_fact_road(farm, market)",
+        "drive(van1, farm, market)",
+        "unload(crate1, van1, market)",
+        optimal=True,
+    )
+    c, _ = roads_caller([NO, two])
+    missing, _ = facts.missing_facts(c)
+    assert missing is not None and missing.fewest and len(c.calls) == 2
+
+
+def test_a_call_without_an_answer_names_no_fact_and_says_so():
+    c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
+    missing, note = facts.missing_facts(c)
+    assert missing is None
+    assert note.startswith("the search for missing static facts ended timeout")
+
+
+def test_no_plan_with_any_fact_claims_nothing():
+    c, _ = roads_caller([NO, NO])
+    assert facts.missing_facts(c) == (None, "")
+
+
+def test_the_facts_the_stages_named_are_tried_alone_first():
+    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    into_market = Atom("road", (Var("a"), Const("market")))
+    missing, _ = facts.missing_facts(c, (into_market,))
+    assert missing is not None and missing.facts == (atom("road(depot,market)"),)
+    assert [x.goal for x in c.calls] == ["at(crate1,market) [one unmet static fact added]"]
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert offered == {
+        f"{MAY_PREFIX}road(depot, market)",
+        f"{MAY_PREFIX}road(farm, market)",
+        f"{MAY_PREFIX}road(market, market)",
+    }
+
+
+def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
+    c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False)])
+    missing, _ = facts.missing_facts(c, (atom("road(market,market)"),))
+    assert missing is not None and missing.facts == (atom("road(depot,market)"),)
+    assert [x.goal.split(" [")[1] for x in c.calls] == [
+        "one unmet static fact added]",
+        "one static fact added]",
+    ]
+
+
+def test_a_lack_of_action_that_no_static_fact_blocks_is_not_searched():
+    c, fake = roads_caller([])
+    out = Run("lack_of_action", 1, "fd-greedy")
+    assert stages._with_missing(c, out) is out and c.calls == []
+
+
+def test_an_unexplained_run_with_missing_facts_becomes_a_static_cause():
+    c, _ = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    out = Run("unexplained", 3, "fd-greedy", why=Why.NO_STATIC_CAUSE, reason="none found")
+    out = stages._with_missing(c, out)
+    assert out.verdict == "static_unmet" and out.why is None and out.missing is not None
+    assert any("the stages ended without a cause (none found)" in n for n in out.notes)
+
+
+def test_the_check_runs_after_a_verdict_only_once_stage_0_proved_no_plan():
+    task = api.load(*NO_WAY)
+    fake = Scripted([Outcome("timeout", "fake", reason="the time limit was reached")])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"], missing_facts=True)
+    r = orch.orchestrate(c)
+    assert r.verdict == "unexplained" and r.missing is None
+    assert [x.purpose for x in r.calls] == ["stage"]
+
+
+# -- acceptance: the real planners -----------------------------------------------------
+
+
+def test_a_removed_static_fact_is_named_and_its_plan_found():
+    e = api.explain(api.load(*NO_CITY), timeout=120)
+    report = e.to_dict()
+    assert report["missing_facts"]["facts"] == ["in-city(office2,city1)"]
+    assert report["missing_facts"]["fewest"] is True
+    assert "static fact missing: adding in-city(office2, city1)" in e.text
+    assert "facts" in {x.purpose for x in e.calls}
+    # the repair search verifies it on the task with the fact added
+    best = report["repairs"][0]["changes"]
+    assert [(x["kind"], x["literal"]) for x in best] == [("add_fact", "in-city(office2,city1)")]
+
+
+def test_case_3_s_missing_fact_is_the_one_stage_3_names():
+    # keyDoor(key12, door14) would do as well; stage 3's isCard(key14) is tried first
+    e = api.explain(api.load(*template("rooms-case3")), timeout=120, repair=NO_REPAIR)
+    assert e.static_unmet == ("isCard(key14)",)
+    assert e.missing is not None and [str(f) for f in e.missing.facts] == ["isCard(key14)"]
+
+
+def test_the_check_is_off_in_the_paper_s_mode_and_with_the_flag(runner, tmp_path):
+    e = api.explain(api.load(*NO_CITY), mode="naive", timeout=120)
+    assert e.missing is None and "facts" not in {x.purpose for x in e.calls}
+    out = tmp_path / "r.json"
+    args = ["explain", *map(str, NO_CITY), "--no-missing-facts", "--repairs", "0"]
+    result = runner.invoke(app, [*args, "--format", "json", "--output", str(out)])
+    assert result.exit_code == 0, result.output
+    report = json.loads(out.read_text())
+    assert report["missing_facts"] is None
+    assert "facts" not in {x["purpose"] for x in report["calls"]}

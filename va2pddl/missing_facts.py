@@ -1,0 +1,191 @@
+"""The static facts a task may lack, and a task in which a plan may add them (issue 10).
+
+`near_misses(task)` finds the candidates: a ground static atom that is no fact, yet the only
+static precondition that some grounding of a normal action lacks (all its other static
+preconditions are facts). A static fact removed from a solvable task is one of them, by
+construction, wherever the task needed it.
+
+`with_fact_actions(task, atoms, cost)` gives the task in which a plan may make any of them
+true, at `cost` a fact: each static predicate p with candidates is read through a dynamic
+copy `va_has_p`, true at the start of p's facts, and the action `va_fact_p` adds
+`va_has_p` for exactly the candidates (the static `va_may_p`). A plan of it, without its
+`va_fact_*` steps, is a plan of the task with those facts added: no precondition reads a
+candidate predicate negated (such predicates are left out), so the facts can as well hold
+from the start. Beyond the paper, which names unmet static preconditions (Table 6) but
+never asks which added facts give a plan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from itertools import product
+
+from .dsl.syntax import Add, And, Atom, Const, Formula, Not, Or, Var, When, atoms_of, dnf
+from .model import Action, Predicate, Task, facts_by_predicate
+from .static_check import fill, static_join
+
+#: prefixes of the predicates and actions of `with_fact_actions`
+HAS_PREFIX = "va_has_"
+MAY_PREFIX = "va_may_"
+FACT_PREFIX = "va_fact_"
+#: join steps over the static facts for one action and omitted atom; past it, that
+#: omission gives no candidates
+JOIN_STEPS = 100_000
+#: candidates one action and omitted atom may give; past it (a static predicate that alone
+#: relates the action's parameters, as sokoban's `move-dir`), it gives none
+MAX_PER_OMISSION = 500
+#: candidates of a whole task; past it, none is tried
+MAX_CANDIDATES = 5_000
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """The near misses, and whether some omission gave none because of a bound."""
+
+    atoms: tuple[Atom, ...]
+    cut: bool = False
+
+
+def near_misses(task: Task) -> Candidates:
+    """The ground static atoms that are no fact and the only static precondition that
+    some grounding of a normal action lacks (see the module's docstring)."""
+    assert task.problem is not None
+    statics = {p.name for p in task.domain.predicates if p.static and not p.is_type}
+    statics = {s for s in statics if not s.startswith("va_")}
+    negated = _negated(task.domain.actions)
+    every_static = {p.name for p in task.domain.predicates if p.static}
+    facts = facts_by_predicate(task.problem)
+    join = static_join(task)
+    found: dict[Atom, None] = {}
+    cut = False
+    for a in task.domain.actions:
+        for case in dnf(a.precondition):
+            pos = [x for x in case if isinstance(x, Atom) and x.pred in every_static]
+            neg = [x.atom for x in case if isinstance(x, Not) and x.atom.pred in every_static]
+            for i, s in enumerate(pos):
+                if s.pred not in statics or s.pred in negated or not s.args:
+                    continue
+                here = _omitting(s, pos[:i] + pos[i + 1 :], neg, join, facts, task.objects)
+                if here is None:
+                    cut = True
+                    continue
+                found.update(dict.fromkeys(here))
+                if len(found) > MAX_CANDIDATES:
+                    return Candidates((), True)
+    return Candidates(tuple(found), cut)
+
+
+def _omitting(s: Atom, rest: list[Atom], neg: list[Atom], join, facts, objects):
+    """The groundings of s, no fact, where the other static atoms `rest` are facts and no
+    negated one `neg` is (a variable that none of them binds takes every object); None
+    past a bound."""
+    bindings = join(rest, JOIN_STEPS)
+    if bindings is None:
+        return None
+    out: dict[Atom, None] = {}
+    for b in bindings:
+        free = sorted({v.name for v in s.variables() if v.name not in b})
+        for values in product(objects, repeat=len(free)):
+            full = {**b, **dict(zip(free, values, strict=True))}
+            atom = fill(s, full)
+            if _holds(atom, facts) or any(_holds(fill(x, full), facts) for x in neg):
+                continue
+            out[atom] = None
+            if len(out) > MAX_PER_OMISSION:
+                return None
+    return list(out)
+
+
+def _holds(atom: Atom, facts) -> bool:
+    return atom.is_ground and tuple(str(t) for t in atom.args) in facts.get(atom.pred, ())
+
+
+def _negated(actions: tuple[Action, ...]) -> set[str]:
+    """The predicates some precondition or effect condition reads negated."""
+    out = set()
+    for a in actions:
+        conds = [a.precondition] + [e.condition for e in a.effects if isinstance(e, When)]
+        out |= {x.pred for f in conds for x, positive in atoms_of(f) if not positive}
+    return out
+
+
+def with_fact_actions(
+    task: Task, atoms: tuple[Atom, ...], cost: int
+) -> tuple[Task, tuple[Action, ...]]:
+    """The task and its actions (the normal ones reading the copies, then one `va_fact_p`
+    a predicate) in which a plan may make any of `atoms` true at `cost` a fact."""
+    assert task.problem is not None
+    by_pred: dict[str, list[Atom]] = {}
+    for x in atoms:
+        by_pred.setdefault(x.pred, []).append(x)
+    preds = list(task.domain.predicates)
+    init = list(task.problem.init)
+    added: list[Action] = []
+    for name, rows in by_pred.items():
+        p = task.domain.predicate(name)
+        params = tuple(f"x{i}" for i in range(p.arity))
+        preds += [
+            Predicate(HAS_PREFIX + name, p.arity, False),
+            Predicate(MAY_PREFIX + name, p.arity, True),
+        ]
+        init += [Atom(HAS_PREFIX + name, f.args) for f in task.problem.init if f.pred == name]
+        init += [Atom(MAY_PREFIX + name, x.args) for x in rows]
+        head = tuple(Var(v) for v in params)
+        added.append(
+            Action(
+                FACT_PREFIX + name,
+                params,
+                Atom(MAY_PREFIX + name, head),
+                (Add(Atom(HAS_PREFIX + name, head)),),
+                cost,
+                kind="fact",
+            )
+        )
+    copied = set(by_pred)
+    normal = tuple(_reading_copies(a, copied) for a in task.domain.actions)
+    goal = tuple(_formula(g, copied) for g in task.problem.goal)
+    domain = replace(task.domain, predicates=tuple(preds))
+    problem = replace(task.problem, init=tuple(init), goal=goal)  # type: ignore[arg-type]
+    return Task(domain, problem), normal + tuple(added)
+
+
+def added_facts(steps, task: Task) -> tuple[Atom, ...]:
+    """The facts a plan of `with_fact_actions` adds, in plan order: p(args) for each
+    `va_fact_p(args)` step."""
+    out: dict[Atom, None] = {}
+    for s in steps:
+        if s.action.startswith(FACT_PREFIX):
+            out[Atom(s.action[len(FACT_PREFIX) :], tuple(Const(x) for x in s.args))] = None
+    return tuple(out)
+
+
+def _reading_copies(a: Action, copied: set[str]) -> Action:
+    effects = tuple(
+        replace(e, condition=_formula(e.condition, copied)) if isinstance(e, When) else e
+        for e in a.effects
+    )
+    return replace(a, precondition=_formula(a.precondition, copied), effects=effects)
+
+
+def _formula(f: Formula, copied: set[str]) -> Formula:
+    """f with each atom of a copied predicate p read as `va_has_p`."""
+    if isinstance(f, Atom):
+        return Atom(HAS_PREFIX + f.pred, f.args, f.span) if f.pred in copied else f
+    if isinstance(f, Not):
+        return Not(_formula(f.atom, copied), f.span)  # type: ignore[arg-type]
+    if isinstance(f, And):
+        return And(tuple(_formula(x, copied) for x in f.items))
+    if isinstance(f, Or):
+        return Or(tuple(_formula(x, copied) for x in f.items))
+    raise TypeError(f"not a formula: {f!r}")
+
+
+__all__ = [
+    "Candidates",
+    "FACT_PREFIX",
+    "HAS_PREFIX",
+    "MAY_PREFIX",
+    "added_facts",
+    "near_misses",
+    "with_fact_actions",
+]
