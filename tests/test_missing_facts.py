@@ -21,6 +21,8 @@ from va2pddl.missing_facts import (
 from va2pddl.orchestrate import facts, stages
 from va2pddl.orchestrate.run import Run, Why
 from va2pddl.repair import Bounds
+from va2pddl.report.html import as_html
+from va2pddl.report.text import as_markdown
 
 from .conftest import TEMPLATES, template
 from .test_orchestrate import NO, Scripted, atom, plan
@@ -37,6 +39,19 @@ VIA_ROAD = (
     "drive(van1, depot, market)",
     "unload(crate1, van1, market)",
 )
+
+
+def via_farm(optimal: bool) -> Outcome:
+    """A plan that adds two roads: depot to farm, farm to market."""
+    return plan(
+        "load(crate1, van1, depot)",
+        "va_fact_road(depot, farm)",
+        "drive(van1, depot, farm)",
+        "va_fact_road(farm, market)",
+        "drive(van1, farm, market)",
+        "unload(crate1, van1, market)",
+        optimal=optimal,
+    )
 
 
 def roads_caller(answers, **kw):
@@ -118,17 +133,8 @@ def test_one_fact_that_gives_a_plan_is_the_fewest():
 
 
 def test_two_facts_are_reduced_one_at_a_time_and_not_called_the_fewest():
-    two = plan(
-        "load(crate1, van1, depot)",
-        "va_fact_road(depot, farm)",
-        "drive(van1, depot, farm)",
-        "va_fact_road(farm, market)",
-        "drive(van1, farm, market)",
-        "unload(crate1, van1, market)",
-        optimal=False,
-    )
     # no single fact (scripted), two do; neither can be dropped
-    c, fake = roads_caller([NO, two, NO, NO])
+    c, fake = roads_caller([NO, via_farm(optimal=False), NO, NO])
     missing, _ = facts.missing_facts(c)
     assert missing is not None
     assert missing.facts == (atom("road(depot,farm)"), atom("road(farm,market)"))
@@ -137,16 +143,7 @@ def test_two_facts_are_reduced_one_at_a_time_and_not_called_the_fewest():
 
 
 def test_a_cost_optimal_plan_with_facts_is_the_fewest():
-    two = plan(
-        "load(crate1, van1, depot)",
-        "va_fact_road(depot, farm)",
-        "drive(van1, depot, farm)",
-        "va_fact_road(farm, market)",
-        "drive(van1, farm, market)",
-        "unload(crate1, van1, market)",
-        optimal=True,
-    )
-    c, _ = roads_caller([NO, two])
+    c, _ = roads_caller([NO, via_farm(optimal=True)])
     missing, _ = facts.missing_facts(c)
     assert missing is not None and missing.fewest and len(c.calls) == 2
 
@@ -187,9 +184,22 @@ def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
     ]
 
 
+def test_after_a_named_try_without_an_answer_no_wider_one_is_made():
+    c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
+    missing, note = facts.missing_facts(c, (atom("road(market,market)"),))
+    assert missing is None and "ended timeout" in note and len(c.calls) == 1
+
+
 def test_a_lack_of_action_that_no_static_fact_blocks_is_not_searched():
     c, fake = roads_caller([])
     out = Run("lack_of_action", 1, "fd-greedy")
+    assert stages._with_missing(c, out) is out and c.calls == []
+
+
+def test_a_large_task_is_not_searched(monkeypatch):
+    monkeypatch.setattr(orch.Caller, "large", property(lambda _c: True))
+    c, _ = roads_caller([])
+    out = Run("layout", 2, "fd-greedy")
     assert stages._with_missing(c, out) is out and c.calls == []
 
 
@@ -223,6 +233,9 @@ def test_a_removed_static_fact_is_named_and_its_plan_found():
     # the repair search verifies it on the task with the fact added
     best = report["repairs"][0]["changes"]
     assert [(x["kind"], x["literal"]) for x in best] == [("add_fact", "in-city(office2,city1)")]
+    said = "Static facts whose addition gives a plan"
+    assert f"{said}: `in-city(office2,city1)`" in as_markdown(e)
+    assert f"<h2>{said}</h2><ul><li><code>in-city(office2,city1)</code>" in as_html(e)
 
 
 def test_case_3_s_missing_fact_is_the_one_stage_3_names():

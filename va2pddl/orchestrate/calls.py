@@ -225,7 +225,7 @@ class Caller:
         all such calls (engines/sas.py):
         the call's goal is set and its switched-off ground actions are left out. Where the
         translator fails or the goal is not in the SAS task, the call takes `solver`."""
-        wanted = self._reachable >= SHARE_ATOMS if self.share is None else self.share
+        wanted = self.large if self.share is None else self.share
         if not wanted or sas.search_config(lead(self._planner(stage))) is None:
             return None
         assert base.problem is not None
@@ -263,7 +263,7 @@ class Caller:
                 f"costs, so it would take virtual actions as freely as normal ones; plan the "
                 f"stages with virtual actions with one of: {', '.join(cost_aware())}"
             )
-        if self.planner.large is not None and self._reachable >= SHARE_ATOMS:
+        if self.planner.large is not None and self.large:
             return PLANNERS[self.planner.large]
         return self.planner
 
@@ -425,6 +425,11 @@ class Caller:
     def _reachable(self) -> int:
         """The atoms that the relaxed reachability found (0: not computed, or none)."""
         return 0 if self._relaxed is None else len(self._relaxed.atoms)
+
+    @property
+    def large(self) -> bool:
+        """Whether pruning found at least SHARE_ATOMS reachable atoms (a large task)."""
+        return self._reachable >= SHARE_ATOMS
 
     def model_seconds(self) -> float:
         """The seconds inside the relaxed model's process (reach.py), 0 where it was not

@@ -36,7 +36,8 @@ def missing_facts(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | No
     c.progress(f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks")
     first = tuple(a for a in found.atoms if any(_matches(x, a) for x in named))
     one = _call(c, first, NAMED, single=True) if first else None
-    if one is None or (one.status != "solved" and len(first) < len(found.atoms)):
+    # after a named try without an answer, one with more candidates would fare no better
+    if one is None or (one.status == "unsolvable" and len(first) < len(found.atoms)):
         one = _call(c, found.atoms, ONE, single=True)
     if one.status == "solved":
         return Missing(added_facts(one.plan or (), c.task), one.planner, fewest=True), ""

@@ -268,9 +268,11 @@ def orchestrate(c: Caller, start: Found | None = None) -> Run:
 def _with_missing(c: Caller, out: Run) -> Run:
     """The run with the static facts whose addition gives a plan, where a call found some
     (facts.py): beyond the paper, once stage 0 proved no plan, after any verdict but a
-    lack of action that no static fact blocks."""
+    lack of action that no static fact blocks, and not on a large task (SHARE_ATOMS)."""
     if out.verdict == "lack_of_action" and not out.findings:
         return out  # no action has the effect: a static fact would not give it one
+    if c.large:
+        return out  # its translation alone takes longer than the calls' bound
     c.progress("missing static facts: which ones, added, give a plan")
     missing, note = missing_facts(c, tuple(a for f in out.findings for a in f.unmet))
     notes = out.notes + ((note,) if note else ())
