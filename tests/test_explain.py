@@ -122,7 +122,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "ring",
         "reached_alone",
         "static_unmet",
-        "missing_facts",
+        "missing_fact",
         "unknown_achievers",
         "needed_for",
         "goal_subset",

@@ -1,6 +1,6 @@
-"""Missing static facts (missing_facts.py, orchestrate/facts.py): the candidates, the task in
-which a plan may add them, the calls with a scripted planner, and, in the acceptance tests,
-the real planners on the bundled PDDL templates."""
+"""A missing static fact (missing_facts.py, orchestrate/facts.py): the candidates, the task
+in which a plan may add them, the calls with a scripted planner, and, in the acceptance
+tests, the real planners on the bundled PDDL templates."""
 
 from __future__ import annotations
 
@@ -39,19 +39,6 @@ VIA_ROAD = (
     "drive(van1, depot, market)",
     "unload(crate1, van1, market)",
 )
-
-
-def via_farm(optimal: bool) -> Outcome:
-    """A plan that adds two roads: depot to farm, farm to market."""
-    return plan(
-        "load(crate1, van1, depot)",
-        "va_fact_road(depot, farm)",
-        "drive(van1, depot, farm)",
-        "va_fact_road(farm, market)",
-        "drive(van1, farm, market)",
-        "unload(crate1, van1, market)",
-        optimal=optimal,
-    )
 
 
 def roads_caller(answers, **kw):
@@ -121,50 +108,34 @@ def test_the_task_with_fact_actions_reads_the_copies():
 # -- the calls, with a scripted planner -------------------------------------------------
 
 
-def test_one_fact_that_gives_a_plan_is_the_fewest():
+def test_the_fact_that_gives_a_plan_is_named():
     c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
-    missing, note = facts.missing_facts(c)
+    missing, note = facts.missing_fact(c)
     assert missing is not None and note == ""
-    assert missing.facts == (atom("road(depot,market)"),)
-    assert missing.fewest  # stage 0 proved that no plan exists without any
+    assert missing.fact == atom("road(depot,market)") and missing.planner == "fd-greedy"
     assert [(x.purpose, x.goal) for x in c.calls] == [
         ("facts", "at(crate1,market) [one static fact added]")
     ]
 
 
-def test_two_facts_are_reduced_one_at_a_time_and_not_called_the_fewest():
-    # no single fact (scripted), two do; neither can be dropped
-    c, fake = roads_caller([NO, via_farm(optimal=False), NO, NO])
-    missing, _ = facts.missing_facts(c)
-    assert missing is not None
-    assert missing.facts == (atom("road(depot,farm)"), atom("road(farm,market)"))
-    assert not missing.fewest and missing.minimal
-    assert [x.purpose for x in c.calls] == ["facts", "facts", "minimise", "minimise"]
-
-
-def test_a_cost_optimal_plan_with_facts_is_the_fewest():
-    c, _ = roads_caller([NO, via_farm(optimal=True)])
-    missing, _ = facts.missing_facts(c)
-    assert missing is not None and missing.fewest and len(c.calls) == 2
-
-
 def test_a_call_without_an_answer_names_no_fact_and_says_so():
     c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
-    missing, note = facts.missing_facts(c)
+    missing, note = facts.missing_fact(c)
     assert missing is None
-    assert note.startswith("the search for missing static facts ended timeout")
+    assert note.startswith("the search for a missing static fact ended timeout")
 
 
-def test_no_plan_with_any_fact_claims_nothing():
-    c, _ = roads_caller([NO, NO])
-    assert facts.missing_facts(c) == (None, "")
+def test_no_plan_with_any_one_fact_claims_nothing():
+    c, _ = roads_caller([NO])
+    assert facts.missing_fact(c) == (None, "")
+    assert len(c.calls) == 1
 
 
 def test_the_facts_the_stages_named_are_tried_alone_first():
     c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
     into_market = Atom("road", (Var("a"), Const("market")))
-    missing, _ = facts.missing_facts(c, (into_market,))
-    assert missing is not None and missing.facts == (atom("road(depot,market)"),)
+    missing, _ = facts.missing_fact(c, (into_market,))
+    assert missing is not None and missing.fact == atom("road(depot,market)")
     assert [x.goal for x in c.calls] == ["at(crate1,market) [one unmet static fact added]"]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
     assert offered == {
@@ -176,8 +147,8 @@ def test_the_facts_the_stages_named_are_tried_alone_first():
 
 def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
     c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False)])
-    missing, _ = facts.missing_facts(c, (atom("road(market,market)"),))
-    assert missing is not None and missing.facts == (atom("road(depot,market)"),)
+    missing, _ = facts.missing_fact(c, (atom("road(market,market)"),))
+    assert missing is not None and missing.fact == atom("road(depot,market)")
     assert [x.goal.split(" [")[1] for x in c.calls] == [
         "one unmet static fact added]",
         "one static fact added]",
@@ -186,7 +157,7 @@ def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
 
 def test_after_a_named_try_without_an_answer_no_wider_one_is_made():
     c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
-    missing, note = facts.missing_facts(c, (atom("road(market,market)"),))
+    missing, note = facts.missing_fact(c, (atom("road(market,market)"),))
     assert missing is None and "ended timeout" in note and len(c.calls) == 1
 
 
@@ -203,7 +174,13 @@ def test_a_large_task_is_not_searched(monkeypatch):
     assert stages._with_missing(c, out) is out and c.calls == []
 
 
-def test_an_unexplained_run_with_missing_facts_becomes_a_static_cause():
+def test_no_search_is_made_when_the_run_s_time_is_spent():
+    c, _ = roads_caller([], timeout=1e-9)
+    out = Run("unexplained", 2, "fd-greedy", why=Why.TIMEOUT, reason="stage 2 stopped")
+    assert stages._with_missing(c, out) is out and c.calls == []
+
+
+def test_an_unexplained_run_with_a_missing_fact_becomes_a_static_cause():
     c, _ = roads_caller([plan(*VIA_ROAD, optimal=False)])
     out = Run("unexplained", 3, "fd-greedy", why=Why.NO_STATIC_CAUSE, reason="none found")
     out = stages._with_missing(c, out)
@@ -214,7 +191,7 @@ def test_an_unexplained_run_with_missing_facts_becomes_a_static_cause():
 def test_the_check_runs_after_a_verdict_only_once_stage_0_proved_no_plan():
     task = api.load(*NO_WAY)
     fake = Scripted([Outcome("timeout", "fake", reason="the time limit was reached")])
-    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"], missing_facts=True)
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"], missing_fact=True)
     r = orch.orchestrate(c)
     assert r.verdict == "unexplained" and r.missing is None
     assert [x.purpose for x in r.calls] == ["stage"]
@@ -226,32 +203,33 @@ def test_the_check_runs_after_a_verdict_only_once_stage_0_proved_no_plan():
 def test_a_removed_static_fact_is_named_and_its_plan_found():
     e = api.explain(api.load(*NO_CITY), timeout=120)
     report = e.to_dict()
-    assert report["missing_facts"]["facts"] == ["in-city(office2,city1)"]
-    assert report["missing_facts"]["fewest"] is True
+    assert report["missing_fact"]["fact"] == "in-city(office2,city1)"
+    facts_calls = [x for x in e.calls if x.purpose == "facts"]
+    assert report["missing_fact"]["planner"] == facts_calls[-1].planner
     assert "static fact missing: adding in-city(office2, city1)" in e.text
     assert "facts" in {x.purpose for x in e.calls}
     # the repair search verifies it on the task with the fact added
     best = report["repairs"][0]["changes"]
     assert [(x["kind"], x["literal"]) for x in best] == [("add_fact", "in-city(office2,city1)")]
-    said = "Static facts whose addition gives a plan"
+    said = "Static fact whose addition gives a plan"
     assert f"{said}: `in-city(office2,city1)`" in as_markdown(e)
-    assert f"<h2>{said}</h2><ul><li><code>in-city(office2,city1)</code>" in as_html(e)
+    assert f"<h2>{said}</h2><p><code>in-city(office2,city1)</code>" in as_html(e)
 
 
 def test_case_3_s_missing_fact_is_the_one_stage_3_names():
     # keyDoor(key12, door14) would do as well; stage 3's isCard(key14) is tried first
     e = api.explain(api.load(*template("rooms-case3")), timeout=120, repair=NO_REPAIR)
     assert e.static_unmet == ("isCard(key14)",)
-    assert e.missing is not None and [str(f) for f in e.missing.facts] == ["isCard(key14)"]
+    assert e.missing is not None and str(e.missing.fact) == "isCard(key14)"
 
 
 def test_the_check_is_off_in_the_paper_s_mode_and_with_the_flag(runner, tmp_path):
     e = api.explain(api.load(*NO_CITY), mode="naive", timeout=120)
     assert e.missing is None and "facts" not in {x.purpose for x in e.calls}
     out = tmp_path / "r.json"
-    args = ["explain", *map(str, NO_CITY), "--no-missing-facts", "--repairs", "0"]
+    args = ["explain", *map(str, NO_CITY), "--no-missing-fact", "--repairs", "0"]
     result = runner.invoke(app, [*args, "--format", "json", "--output", str(out)])
     assert result.exit_code == 0, result.output
     report = json.loads(out.read_text())
-    assert report["missing_facts"] is None
+    assert report["missing_fact"] is None
     assert "facts" not in {x["purpose"] for x in report["calls"]}

@@ -133,7 +133,7 @@ def explain(
     share: bool | None = None,
     prover: bool = True,
     blocked_last: bool = False,
-    missing_facts: bool | None = None,
+    missing_fact: bool | None = None,
 ) -> Explanation:
     """Run the progressive stages (Sec. 5.1) and explain the outcome (Sec. 5.2).
 
@@ -153,7 +153,7 @@ def explain(
     up-symk is installed; False: fd-greedy alone. `blocked_last`: with pruning, a first
     goal-list try without the semi virtual actions of statically blocked atoms
     (ground_kinds.blocked_atoms); off by default (README, "Statically blocked atoms last").
-    `missing_facts`: after the verdict, the static facts whose addition gives a plan
+    `missing_fact`: after the verdict, a static fact whose addition gives a plan
     (orchestrate/facts.py); None: on in the fast mode only.
     """
     if task.problem is None:
@@ -187,7 +187,7 @@ def explain(
         max_checks=max_checks,
         goal_subset=goal_subset,
         share=share if solver is solve else False,
-        missing_facts=(mode == "fast") if missing_facts is None else missing_facts,
+        missing_fact=(mode == "fast") if missing_fact is None else missing_fact,
     )
     run = orchestrate(caller)
     # repairs are checked by stage 0's planner; of a portfolio, by the member whose plans

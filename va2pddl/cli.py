@@ -315,12 +315,12 @@ def explain_cmd(
             show_default=False,
         ),
     ] = False,
-    missing_facts: Annotated[
+    missing_fact: Annotated[
         bool | None,
         typer.Option(
-            "--missing-facts/--no-missing-facts",
-            help="After the verdict, find static facts that, added to the initial state, "
-            "give a plan (each fact one that some grounding of an action lacks alone); "
+            "--missing-fact/--no-missing-fact",
+            help="After the verdict, look for a static fact that, added to the initial "
+            "state, gives a plan (one that some grounding of an action lacks alone); "
             "default: on in the fast mode.",
             show_default=False,
         ),
@@ -423,7 +423,7 @@ def explain_cmd(
                 mode=mode.value,
                 prune=prune,
                 blocked_last=blocked_last,
-                missing_facts=missing_facts,
+                missing_fact=missing_fact,
                 share=share,
                 max_checks=max_checks,
                 goal_subset=goal_subset,

@@ -34,7 +34,7 @@ CAUSE_KEYS = (
     "goal_subset",
     "no_action_for",
     "static_unmet",
-    "missing_facts",
+    "missing_fact",
     "repairs",
     "text",
 )
@@ -81,7 +81,7 @@ class Explanation:
     repair_search: Repairs = NO_REPAIRS  # how the repair search went, and what it found
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
     reached_alone: str | None = None  # the layout's subgoal that normal actions reach alone
-    missing: Missing | None = None  # static facts whose addition gives a plan
+    missing: Missing | None = None  # a static fact whose addition gives a plan
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -134,14 +134,9 @@ class Explanation:
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "no_action_for": list(self.no_action),
             "static_unmet": list(self.static_unmet),
-            "missing_facts": None
+            "missing_fact": None
             if self.missing is None
-            else {
-                "facts": [str(f) for f in self.missing.facts],
-                "planner": self.missing.planner,
-                "fewest": self.missing.fewest,
-                "minimal": self.missing.minimal,
-            },
+            else {"fact": str(self.missing.fact), "planner": self.missing.planner},
             "repairs": [r.to_dict() for r in self.repairs],
             "repair_search": None
             if not self.repair_search.searched
@@ -298,20 +293,12 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
 
 
 def _missing(m: Missing | None) -> list[str]:
-    """`static facts missing: adding next(n0, n1) to the initial state gives a plan (...)`."""
+    """`static fact missing: adding next(n0, n1) to the initial state gives a plan (...)`."""
     if m is None:
         return []
-    facts = " and ".join(spaced(f) for f in m.facts)
-    if m.fewest:
-        how = "no fewer facts do"
-    elif m.minimal:
-        how = "none of them can be left out; fewer others may do"
-    else:
-        how = "some of them may not be needed"
-    one = "fact" if len(m.facts) == 1 else "facts"
     return [
-        f"static {one} missing: adding {facts} to the initial state gives a plan "
-        f"(found by {m.planner}; {how})"
+        f"static fact missing: adding {spaced(m.fact)} to the initial state gives a plan "
+        f"(found by {m.planner}; without it there is none)"
     ]
 
 

@@ -15,7 +15,7 @@ class Config:
     repairs: int | None = None  # the repair search's calls; None: explain's default
     prover: bool = True  # SymK beside fd-greedy in the fast mode (api.explain)
     blocked_last: bool = False  # statically blocked atoms last (api.explain)
-    missing_facts: bool | None = None  # None: the mode's default (on in the fast mode)
+    missing_fact: bool | None = None  # None: the mode's default (on in the fast mode)
 
 
 CONFIGS: dict[str, Config] = {
@@ -59,11 +59,11 @@ CONFIGS: dict[str, Config] = {
             blocked_last=True,
         ),
         Config(
-            "no-missing-facts",
+            "no-missing-fact",
             "auto",
             "fast",
-            "the default without the search for missing static facts (--no-missing-facts)",
-            missing_facts=False,
+            "the default without the search for a missing static fact (--no-missing-fact)",
+            missing_fact=False,
         ),
         Config(
             "fast-unpruned",

@@ -4,8 +4,8 @@ removed, and restores(flaw, repairs) says whether a verified repair puts it back
 
 A cause is a virtual step's effect, a ring atom, the layout's subgoal that the normal
 actions reach alone (`reached_alone`), a goal-subset atom, an unmet static atom (issue 10,
-section 4), a literal that no action makes so (`no_action_for`) or a static fact whose
-addition gives a plan (`missing_facts`). The plan's
+section 4), a literal that no action makes so (`no_action_for`) or the static fact whose
+addition gives a plan (`missing_fact`). The plan's
 normal steps and the goal list are no cause.
 """
 
@@ -44,8 +44,8 @@ def causes(report: dict) -> list[Cause]:
         out += literals(text)
     for text in [*report.get("static_unmet", ()), *report.get("no_action_for", ())]:
         out += literals(text)
-    for text in (report.get("missing_facts") or {}).get("facts", ()):
-        out += literals(text)
+    if report.get("missing_fact"):
+        out += literals(report["missing_fact"]["fact"])
     return list(dict.fromkeys(out))
 
 

@@ -48,7 +48,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
             repair=bounds,
             prover=cfg.prover,
             blocked_last=cfg.blocked_last,
-            missing_facts=cfg.missing_facts,
+            missing_fact=cfg.missing_fact,
         )
     except Va2pddlError as err:
         return {"status": "error", "reason": str(err), "wall": time.perf_counter() - start}

@@ -30,7 +30,7 @@ def cause_literals(c: Caller, run: Run) -> set[Atom | Not]:
     out |= {lit for g in run.ring or () for lit in g}
     out |= set(run.reached_alone or ())
     out |= {a for f in run.findings for a in f.unmet}
-    out |= set(run.missing.facts if run.missing else ())
+    out |= {run.missing.fact} if run.missing else set()
     return out
 
 
@@ -60,7 +60,7 @@ def alternatives(c: Caller, first: Run, k: int) -> list[Run]:
             virtual=vset,
             calls=[],
             goal_subset=False,
-            missing_facts=False,  # the same task's facts: the first run has asked already
+            missing_fact=False,  # the same task's facts: the first run has asked already
             _pruned=None,
             _unblocked=None,
         )

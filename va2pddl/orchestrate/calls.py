@@ -81,8 +81,8 @@ class Caller:
     # statically blocked atoms too (ground_kinds.blocked_atoms), where there are some.
     blocked_last: bool = False
     max_checks: int = MAX_CHECKS
-    # After the verdict, which static facts added give a plan (facts.py).
-    missing_facts: bool = False
+    # After the verdict, which static fact added gives a plan (facts.py).
+    missing_fact: bool = False
     # Before the virtual stages, find the goal atoms that fail together (subset.py).
     goal_subset: bool = False
     # Translate the task of the goal-list calls once and only search it per call, where

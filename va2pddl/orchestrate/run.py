@@ -47,21 +47,17 @@ class Call:
     # without the full virtual actions; minimise: a plan without one virtual step; confirm:
     # a stage call made for `explain-plan --confirm`; reachability: reach.py (no planner);
     # translation: the translation the goal-list calls share (engines/sas.py, no search);
-    # facts: a call with static facts that a plan may add (facts.py)
+    # facts: a call with static facts that a plan may add one of (facts.py)
     purpose: str = "stage"
 
 
 @dataclass(frozen=True)
 class Missing:
-    """Static facts that, added to the initial state, give the task a plan (facts.py):
-    a plan of the task with them was found and validated. `fewest`: no fewer facts do it
-    (one fact, where stage 0 proved none; or a cost-optimal plan); else the set is only
-    known to be subset-minimal where `minimal`."""
+    """A static fact that, added to the initial state, gives the task a plan (facts.py):
+    a plan of the task with it was found and validated."""
 
-    facts: tuple[Atom, ...]
+    fact: Atom
     planner: str
-    fewest: bool
-    minimal: bool = True
 
 
 @dataclass(frozen=True)
@@ -96,7 +92,7 @@ class Run:
     goal_subset: Goal | None = None  # the goal atoms that fail together, when searched
     # Stage 3: literals of the last goal that no normal action's effect can make so
     no_action: Goal = ()
-    # Beyond the paper: static facts whose addition gives the task a plan (facts.py)
+    # Beyond the paper: a static fact whose addition gives the task a plan (facts.py)
     missing: Missing | None = None
 
     @property

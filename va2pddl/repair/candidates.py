@@ -14,7 +14,7 @@ found a plan with it (search.py). Where they come from:
   objects that fit;
 - any cause: initial facts that an object the explanation names lacks where its peers
   have them (peers.py: a node that is no `place`, a truck that is nowhere);
-- the static facts whose addition gave a plan after the verdict (orchestrate/facts.py).
+- the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
 Fallbacks, tried only where no main candidate gave a plan: an unmet static fact as an
 effect; an action whose only effect is a missing literal (the virtual action made a
 normal one); a goal atom of the goal subset dropped.
@@ -83,8 +83,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         out = out + [b + s for s in sets[:MAX_COMBINATIONS] for b in base][:MAX_COMBINATIONS]
     lost = missing_facts(task, _cause_objects(run, lits))
     out += [(c,) for c in _init_changes(list(lost), init, goal)]
-    if run.missing is not None:  # a plan with them was found already (orchestrate/facts.py)
-        out.insert(0, tuple(Change(ADD_FACT, "init", f) for f in run.missing.facts))
+    if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
+        out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = list(dict.fromkeys(_ranked(out)))
     rest = _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]

@@ -59,8 +59,8 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         items = "".join(f"<li><code>{escape(a)}</code></li>" for a in e.static_unmet)
         body += ["<h2>Unmet static facts</h2>", f"<ul>{items}</ul>"]
     if e.missing is not None:
-        items = "".join(f"<li><code>{escape(str(f))}</code></li>" for f in e.missing.facts)
-        body += ["<h2>Static facts whose addition gives a plan</h2>", f"<ul>{items}</ul>"]
+        fact = escape(str(e.missing.fact))
+        body += ["<h2>Static fact whose addition gives a plan</h2>", f"<p><code>{fact}</code></p>"]
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes)), str(r.plan_length), str(r.plan_cost)]

@@ -82,8 +82,7 @@ def as_markdown(e: Explanation) -> str:
     if e.static_unmet:
         out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
     if e.missing is not None:
-        facts = ", ".join(f"`{f}`" for f in e.missing.facts)
-        out += ["", f"Static facts whose addition gives a plan: {facts}"]
+        out += ["", f"Static fact whose addition gives a plan: `{e.missing.fact}`"]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
