@@ -6,11 +6,14 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from va2pddl import api
 from va2pddl import orchestrate as orch
 from va2pddl.cli import app
 from va2pddl.dsl.syntax import Atom, Const, Var
 from va2pddl.engines import PLANNERS, Outcome
+from va2pddl.errors import Va2pddlError
 from va2pddl.missing_facts import (
     FACT_PREFIX,
     HAS_PREFIX,
@@ -23,6 +26,7 @@ from va2pddl.orchestrate.run import Run, Why
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
 from va2pddl.report.text import as_markdown
+from va2pddl.static_check import instance_of
 
 from .conftest import TEMPLATES, template
 from .test_orchestrate import NO, Scripted, atom, plan
@@ -90,6 +94,24 @@ def test_a_predicate_that_alone_relates_many_objects_is_cut(monkeypatch):
     monkeypatch.setattr("va2pddl.missing_facts.MAX_PER_OMISSION", 3)
     found = near_misses(api.load(*NO_WAY))
     assert found.atoms == () and found.cut
+
+
+def test_the_copies_prefixes_are_reserved(tmp_path):
+    domain = tmp_path / "d.pddl"
+    domain.write_text(
+        "(define (domain d) (:predicates (va_has_link ?a) (at ?a))"
+        " (:action go :parameters (?a) :precondition (va_has_link ?a) :effect (at ?a)))"
+    )
+    problem = tmp_path / "p.pddl"
+    problem.write_text("(define (problem p) (:domain d) (:objects x) (:init) (:goal (at x)))")
+    with pytest.raises(Va2pddlError, match="va_has_link: the prefixes .* are reserved"):
+        api.virtual(api.load(domain, problem))
+
+
+def test_a_named_atom_with_a_repeated_variable_matches_its_instances_only():
+    loop = Atom("road", (Var("a"), Var("a")))
+    assert instance_of(loop, atom("road(farm,farm)"))
+    assert not instance_of(loop, atom("road(farm,market)"))
 
 
 def test_the_task_with_fact_actions_reads_the_copies():

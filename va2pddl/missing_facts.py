@@ -23,10 +23,10 @@ from itertools import product
 from .dsl.syntax import Add, And, Atom, Const, Formula, Not, Or, Var, When, atoms_of, dnf
 from .model import Action, Predicate, Task, facts_by_predicate
 from .static_check import fill, static_join
+from .virtual import HAS_PREFIX, MAY_PREFIX
 
-#: prefixes of the predicates and actions of `with_fact_actions`
-HAS_PREFIX = "va_has_"
-MAY_PREFIX = "va_may_"
+#: prefix of the actions of `with_fact_actions` (its predicates' are virtual.HAS_PREFIX and
+#: virtual.MAY_PREFIX, reserved with the others)
 FACT_PREFIX = "va_fact_"
 #: join steps over the static facts for one action and omitted atom; past it, that
 #: omission gives no candidates
@@ -51,7 +51,7 @@ def near_misses(task: Task) -> Candidates:
     some grounding of a normal action lacks (see the module's docstring)."""
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static and not p.is_type}
-    statics = {s for s in statics if not s.startswith("va_")}
+    statics = {s for s in statics if not s.startswith("va_")}  # va2pddl's own, as va_equal
     negated = _negated(task.domain.actions)
     every_static = {p.name for p in task.domain.predicates if p.static}
     facts = facts_by_predicate(task.problem)
@@ -149,7 +149,7 @@ def with_fact_actions(
     return Task(domain, problem), normal + tuple(added)
 
 
-def added_facts(steps, task: Task) -> tuple[Atom, ...]:
+def added_facts(steps) -> tuple[Atom, ...]:
     """The facts a plan of `with_fact_actions` adds, in plan order: p(args) for each
     `va_fact_p(args)` step."""
     out: dict[Atom, None] = {}

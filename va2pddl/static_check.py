@@ -304,6 +304,12 @@ def _dynamic_preconditions(a: Action, statics: set[str]) -> list[Atom]:
     return [x for x in order if common and x in common]
 
 
+def instance_of(pattern: Atom, atom: Atom) -> bool:
+    """Whether the ground `atom` is an instance of `pattern` (`road(?a,market)`), a
+    variable taking one object wherever it stands."""
+    return pattern.pred == atom.pred and _matches(pattern, tuple(map(str, atom.args)), {})
+
+
 def _matches(atom: Atom, row: tuple[str, ...], theta: Binding) -> bool:
     b = dict(theta)
     return all(_unify(t, v, b) for t, v in zip(atom.args, row, strict=True))

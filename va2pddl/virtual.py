@@ -26,7 +26,19 @@ UNPRODUCED_PREFIX = "va_unproduced_"
 UNREACHED_PREFIX = "va_unreached_"
 #: the 0-ary dynamic predicate that lets a plan take one virtual step at most (`at_most_one`)
 SPARE = "va_spare"
-RESERVED = (DISABLED_PREFIX, ALLOWED_PREFIX, UNPRODUCED_PREFIX, UNREACHED_PREFIX, SPARE)
+#: prefixes of the dynamic copy of a static predicate and of its candidate facts, in the
+#: task where a plan may add a missing static fact (missing_facts.with_fact_actions)
+HAS_PREFIX = "va_has_"
+MAY_PREFIX = "va_may_"
+RESERVED = (
+    DISABLED_PREFIX,
+    ALLOWED_PREFIX,
+    UNPRODUCED_PREFIX,
+    UNREACHED_PREFIX,
+    SPARE,
+    HAS_PREFIX,
+    MAY_PREFIX,
+)
 
 #: a ground virtual action: its name and arguments
 Ground = tuple[str, tuple[str, ...]]

@@ -11,9 +11,10 @@ task has no plan, no fewer facts do. A "no plan" or a timeout claims nothing.
 from __future__ import annotations
 
 from ..defaults import FACTS_SECONDS
-from ..dsl.syntax import Atom, Var
+from ..dsl.syntax import Atom
 from ..engines import Outcome
 from ..missing_facts import added_facts, near_misses, with_fact_actions
+from ..static_check import instance_of
 from ..virtual import at_most_one
 from .calls import Caller
 from .run import Missing
@@ -31,26 +32,22 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | Non
     found = near_misses(c.task)
     if not found.atoms:
         return None, ""
-    c.progress(f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks")
-    first = tuple(a for a in found.atoms if any(_matches(x, a) for x in named))
+    cut = " (some actions' candidates left out: past a bound)" if found.cut else ""
+    c.progress(
+        f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks{cut}"
+    )
+    first = tuple(a for a in found.atoms if any(instance_of(x, a) for x in named))
     one = _call(c, first, NAMED) if first else None
     # after a named try without an answer, one with more candidates would fare no better
     if one is None or (one.status == "unsolvable" and len(first) < len(found.atoms)):
         one = _call(c, found.atoms, ONE)
     if one.status == "solved":
-        (fact,) = added_facts(one.plan or (), c.task)
+        (fact,) = added_facts(one.plan or ())
         return Missing(fact, one.planner), ""
     if one.status == "unsolvable":
         return None, ""
     why = f" ({one.reason})" if one.reason else ""
     return None, f"the search for a missing static fact ended {one.status}{why}: none is named"
-
-
-def _matches(pattern: Atom, atom: Atom) -> bool:
-    """Whether the ground `atom` is an instance of `pattern` (`road(?a,market)`)."""
-    return pattern.pred == atom.pred and all(
-        isinstance(p, Var) or p == a for p, a in zip(pattern.args, atom.args, strict=True)
-    )
 
 
 def _call(c: Caller, atoms: tuple[Atom, ...], tag: str) -> Outcome:
