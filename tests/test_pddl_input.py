@@ -13,6 +13,7 @@ import pytest
 
 from va2pddl import api
 from va2pddl.cli import app
+from va2pddl.dsl.syntax import conjuncts
 from va2pddl.errors import Va2pddlError
 
 from .conftest import TEMPLATES
@@ -301,3 +302,95 @@ def test_without_statically_blocked_atoms_no_cause_then_with_them():
     goals = [c.goal for c in e.calls if c.stage == 2]
     assert goals[0].endswith("[pruned, blocked atoms off]")
     assert goals[-1] == "at(truck1,office2)"
+
+
+LIFTS = (
+    "(define (domain lifts) (:requirements :typing) (:types lift floor)"
+    " (:predicates (at ?l - lift ?f - floor) (serves ?l - lift ?f - floor)"
+    "  (above ?a - floor ?b - floor))"
+    " (:action up :parameters (?l - lift ?a - floor ?b - floor)"
+    "  :precondition (and (at ?l ?a) (above ?a ?b) (serves ?l ?b))"
+    "  :effect (and (at ?l ?b) (not (at ?l ?a))))"
+    " (:action down :parameters (?l - lift ?a - floor ?b - floor)"
+    "  :precondition (and (at ?l ?a) (above ?b ?a) (serves ?l ?b))"
+    "  :effect (and (at ?l ?b) (not (at ?l ?a)))))"
+)
+
+
+def _lifts(tmp_path, init: str):
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(LIFTS)
+    p.write_text(
+        "(define (problem l1) (:domain lifts) (:objects l - lift f0 f1 f2 - floor)"
+        f" (:init (above f0 f1) (above f1 f2) (above f0 f2) {init}) (:goal (at l f0)))"
+    )
+    return api.load(d, p)
+
+
+def test_a_relation_every_adder_requires_joins_the_requirement(tmp_path):
+    # every action that adds at(?l, ?f) requires serves(?l, ?f): a virtual step may not
+    # put a lift on a floor it does not serve
+    t = _lifts(tmp_path, "(at l f1) (serves l f1) (serves l f2)")
+    assert str(t.domain.predicate("at").requirement) == "lift(l) & floor(f) & serves(l,f)"
+    semi = next(v for v in api.virtual(t).semi if v.name == "semi_e_at")
+    assert "serves(l,f)" in str(semi.precondition)
+    # the goal at(l, f0) is then out of every step's reach, and stage 3 names the fact
+    e = api.explain(t, missing_fact=False)
+    assert e.status == "static_unmet"
+    assert "serves(l,f0)" in e.static_unmet
+
+
+def test_a_relation_an_initial_fact_breaks_is_not_required(tmp_path):
+    t = _lifts(tmp_path, "(at l f1) (serves l f2)")  # the lift stands where it serves not
+    assert str(t.domain.predicate("at").requirement) == "lift(l) & floor(f)"
+    assert "serves" not in str(api.load(tmp_path / "d.pddl").domain.predicate("at").requirement)
+
+
+CARDS = (
+    "(define (domain cards) (:predicates (on ?a ?b) (clear ?a) (stacks ?a ?b) (next ?n ?m)"
+    "  (free ?n) (made ?x))"
+    " (:action move :parameters (?a ?b ?c ?n ?m)"
+    "  :precondition (and (on ?a ?b) (clear ?a) (clear ?c) (stacks ?a ?c) (free ?n) (next ?n ?m))"
+    "  :effect (and (on ?a ?c) (clear ?b) (not (on ?a ?b)) (not (clear ?c))"
+    "   (free ?m) (not (free ?n))))"
+    " (:action make :parameters (?x) :precondition (free ?x) :effect (made ?x)))"
+)
+
+
+def test_untyped_positions_hold_the_objects_that_can_stand_there(tmp_path):
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(CARDS)
+    p.write_text(
+        "(define (problem c1) (:domain cards) (:objects c1 c2 c3 n0 n1)"
+        " (:init (on c1 c2) (clear c1) (clear c3) (stacks c1 c3) (free n0) (next n0 n1))"
+        " (:goal (on c1 c3)))"
+    )
+    t = api.load(d, p)
+    on = t.domain.predicate("on")
+    assert on.inferred == ("kind", "kind") and on.universal == ()
+    kind = {
+        a.pred: sorted(str(f.args[0]) for f in t.problem.init if f.pred == a.pred)
+        for a in conjuncts(on.requirement)
+    }
+    # cards, never the numbers that `free` and `next` hold
+    assert kind == {"va_kind_on_1": ["c1", "c2", "c3"]}
+    assert [str(a) for a in conjuncts(t.domain.predicate("free").requirement)] == [
+        "va_kind_free_1(n)"
+    ]
+    # `made` takes what `free` holds: the numbers
+    assert str(t.domain.predicate("made").requirement) == "va_kind_free_1(x)"
+    assert api.plan(t).outcome.status == "solved"
+    assert not any("narrows" in w for w in api.warnings(t))
+
+
+def test_a_position_an_unbound_variable_fills_stays_every_object(tmp_path):
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(
+        "(define (domain u) (:predicates (p ?x) (q ?x))"
+        " (:action a :parameters (?x ?y) :precondition (q ?x) :effect (p ?y)))"
+    )
+    p.write_text("(define (problem u1) (:domain u) (:objects o1 o2) (:init (q o1)) (:goal (p o2)))")
+    t = api.load(d, p)
+    # ?y is bound by no precondition: p may hold of any object
+    assert t.domain.predicate("p").inferred == ("universe",)
+    assert any("narrows x of p;" in w for w in api.warnings(t))

@@ -260,7 +260,9 @@ def virtual_cmd(
     out.print(table)
     inferred = [p for p in task.domain.dynamic if p.inferred]
     if inferred:
-        out.print("requirements inferred from the PDDL (type, static precondition, or universe):")
+        out.print(
+            "requirements inferred from the PDDL (type, static precondition, kind, or universe):"
+        )
     for p in inferred:
         how = ", ".join(f"{v} by {h}" for v, h in zip(p.params, p.inferred, strict=True))
         shown = str(p.requirement) or "true"

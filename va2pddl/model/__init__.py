@@ -2,6 +2,7 @@
 
 from .check import build
 from .domain import (
+    BY_KIND,
     BY_STATIC,
     BY_TYPE,
     FULL,
@@ -33,5 +34,6 @@ __all__ = [
     "FULL",
     "BY_TYPE",
     "BY_STATIC",
+    "BY_KIND",
     "UNIVERSE",
 ]

@@ -11,7 +11,7 @@ from ..errors import Span
 NORMAL, SEMI, FULL = "normal", "semi", "full"
 
 #: how an inferred requirement was found (Predicate.inferred)
-BY_TYPE, BY_STATIC, UNIVERSE = "type", "static", "universe"
+BY_TYPE, BY_STATIC, BY_KIND, UNIVERSE = "type", "static", "kind", "universe"
 
 
 @dataclass(frozen=True)
@@ -26,7 +26,8 @@ class Predicate:
     virtual: bool = True  # False: no virtual actions (paper Case 2 drops robAt's)
     span: Span | None = field(default=None, compare=False, repr=False)
     # Where R came from, a parameter each, for PDDL input: "type", "static" (the unary
-    # static preconditions of the actions that use it) or "universe" (none found).
+    # static preconditions of the actions that use it), "kind" (the objects that can stand
+    # there, pddl/infer.kinds) or "universe" (none found).
     # Empty when R is declared, as in the DSL.
     inferred: tuple[str, ...] = ()
     is_type: bool = False  # a PDDL type, as a static unary predicate (pddl/read.py)

@@ -50,15 +50,12 @@ from ..dsl.syntax import (
 from ..errors import Source, Span, Va2pddlError, read_source
 from ..model import Action, Domain, Predicate, Problem, Task
 from .build import environment
-from .infer import requirement
+from .infer import EQUAL, Kinds, relations, requirement
 from .normalize import normalize, up_name
 from .sexp import Unbalanced
 
 #: the numeric fluent of PDDL's action costs, the one number va2pddl reads
 TOTAL_COST = "total-cost"
-
-#: the static predicate that stands for PDDL's equality (rewrite 2)
-EQUAL = "va_equal"
 
 #: PDDL features outside classical planning, refused at their keyword
 UNSUPPORTED = {
@@ -215,6 +212,12 @@ class _Converter:
             if self.names(f.name) not in changed
         ]
         unary = {p.name for p in statics if p.arity == 1} | set(self.type_preds.values())
+        static_names = {p.name for p in statics}
+        init = self._init() if self.psrc is not None else None
+        every = [self.names(o) for o in self.objects]
+        seen = [*(init or ()), *(g.atom if isinstance(g, Not) else g for g in goal)]
+        taken = {self.names(f.name) for f in fluents} | set(self.type_preds.values())
+        kind = Kinds(actions, seen, every, taken) if init is not None else None
         dynamics = []
         for f in fluents:
             name = self.names(f.name)
@@ -226,6 +229,10 @@ class _Converter:
                 for p, v in zip(f.signature, params, strict=True)
             )
             req, inferred = requirement(name, params, declared, actions, unary)
+            if kind is not None and init is not None:
+                req, inferred = kind.narrow(name, params, req, inferred)
+                related = relations(name, params, actions, static_names, init)
+                req = And((*conjuncts(req), *related)) if related else req
             dynamics.append(
                 Predicate(
                     name,
@@ -240,6 +247,7 @@ class _Converter:
         extra = [Predicate(t, 1, True, ("x",), is_type=True) for t in self.type_preds.values()]
         if self.used_equality:
             extra.append(Predicate(EQUAL, 2, True, ("x", "y")))
+        extra += kind.predicates() if kind is not None else []
         domain = Domain(
             tuple(statics + dynamics + extra),
             actions,
@@ -251,7 +259,8 @@ class _Converter:
         constant_set = set(constants)
         objects = tuple(self.names(o) for o in self.objects if o not in constant_set)
         values = tuple(self.values.items())
-        return Task(domain, Problem(objects, self._init(), self._goal(), values))
+        assert init is not None and kind is not None
+        return Task(domain, Problem(objects, (*init, *kind.facts()), goal, values))
 
     def _init(self) -> tuple[Atom, ...]:
         facts: dict[Atom, None] = {}
