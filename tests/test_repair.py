@@ -190,6 +190,28 @@ def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit(
     assert any(c.kind == "add_action" for cand in fallbacks for c in cand)
 
 
+def test_a_literal_out_of_reach_is_first_answered_by_an_action_from_elsewhere():
+    # stage 3 found at(van1, market) out of reach, its achievers blocked on static facts:
+    # an action that reaches it another way may be what is missing (elevators without
+    # move-down-slow), so the first fallback undoes the action that leaves `at` behind
+    task = api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl")
+    finding = Finding(
+        (Atom("road", (Var("a"), Const("market"))),),
+        "drive(van1,?a,market)",
+        "at(van1,market)",
+        None,
+    )
+    goal = (_atom("at", "van1", "market"),)
+    run = Run("static_unmet", 3, "test", findings=(finding,), goal_list=(task.problem.goal, goal))
+    _, fallbacks = tiers(run, task, _vset(task))
+    (first,) = fallbacks[0]
+    assert first.kind == "add_action" and first.undoes == "drive"
+    assert str(first.literal).startswith("at(")
+    # a layout problem gets no such fallback
+    layout = Run("layout", 2, "test", goal_list=(task.problem.goal, goal))
+    assert not any(c.undoes for cand in tiers(layout, task, _vset(task))[1] for c in cand)
+
+
 # -- the search, with a scripted solver ------------------------------------------------
 
 

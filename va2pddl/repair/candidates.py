@@ -15,9 +15,11 @@ found a plan with it (search.py). Where they come from:
 - any cause: initial facts that an object the explanation names lacks where its peers
   have them (peers.py: a node that is no `place`, a truck that is nowhere);
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
-Fallbacks, tried only where no main candidate gave a plan: an unmet static fact as an
-effect; an action whose only effect is a missing literal (the virtual action made a
-normal one); a goal atom of the goal subset dropped.
+Fallbacks, tried only where no main candidate gave a plan: where a static precondition is
+unmet, an action that undoes one making the opposite of a literal out of reach (the
+subgoal, and its achievers' needs); an unmet static fact as an effect; an action whose
+only effect is a missing literal (the virtual action made a normal one); a goal atom of
+the goal subset dropped.
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
 an action whose step in the plan already binds the atom's arguments first.
 """
@@ -86,7 +88,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
         out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = list(dict.fromkeys(_ranked(out)))
-    rest = _static_effects(task, steps, statics)
+    rest: list[Candidate] = [(c,) for lit in _out_of_reach(run, task) for c in undoing(task, lit)]
+    rest += _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]
     made = {(atom_of(x).pred, isinstance(x, Atom)) for x in [*lacking, *singles]}
     rest += [
@@ -95,6 +98,27 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     if len(task.problem.goal) > 1:  # dropping the only goal would leave nothing to reach
         rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
     return main, [c for c in dict.fromkeys(rest) if c not in main]
+
+
+def _out_of_reach(run: Run, task: Task) -> list[Literal]:
+    """A static precondition unmet: the dynamic literals that stage 3 found out of reach
+    (the last subgoal, and what its achievers need one level down), one per predicate and
+    polarity. Their achievers may be blocked on static facts only because an action that
+    could reach them from elsewhere is missing: elevators without `move-down-slow` reach
+    `lift-at(slow1-0, n4)` only from below, where `reachable-floor` is false."""
+    if run.verdict != "static_unmet":
+        return []
+    dynamic = {p.name for p in task.domain.dynamic}
+    texts = [str(x) for x in (run.goal_list[-1] if run.goal_list else ())]
+    texts += [f.needed for f in run.findings if not f.virtual]
+    out: dict[tuple[str, bool], Literal] = {}
+    for text in texts:
+        positive = not text.startswith("not ")
+        pred = text.removeprefix("not ").split("(")[0].strip()
+        if pred in dynamic:
+            atom = Atom(pred, ())
+            out.setdefault((pred, positive), atom if positive else Not(atom))
+    return list(out.values())
 
 
 def _kind(vset: VirtualSet, step) -> str | None:
