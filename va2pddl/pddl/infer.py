@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from ..dsl.syntax import Add, And, Atom, Const, Formula, Var, When, atoms_of, conjuncts
+from ..dsl.syntax import Add, And, Atom, Const, Del, Formula, Var, When, atoms_of, conjuncts
 from ..model import BY_KIND, BY_STATIC, BY_TYPE, UNIVERSE, Action, Predicate
 
 #: the static predicate that stands for PDDL's equality (read.py, rewrite 2)
@@ -86,10 +86,21 @@ def _uses(a: Action, pred: str) -> list[tuple[Atom, Formula]]:
         if isinstance(e, When):
             guard = And((a.precondition, e.condition))
             uses += [(atom, guard) for atom, _ in atoms_of(e.condition) if atom.pred == pred]
-            uses += [(s.atom, guard) for s in e.effects if s.atom.pred == pred]
-        elif e.atom.pred == pred:
-            uses.append((e.atom, a.precondition))
-    return uses
+    return uses + [(s.atom, guard) for s, guard in _guarded(a) if s.atom.pred == pred]
+
+
+def _guarded(a: Action) -> list[tuple[Add | Del, Formula]]:
+    """Each simple effect of the action, with the formula that guards it: the precondition,
+    and a conditional effect's condition beside it (the very `a.precondition` object where
+    there is none)."""
+    out: list[tuple[Add | Del, Formula]] = []
+    for e in a.effects:
+        if isinstance(e, When):
+            guard = And((a.precondition, e.condition))
+            out += [(s, guard) for s in e.effects]
+        else:
+            out.append((e, a.precondition))
+    return out
 
 
 def relations(
@@ -134,15 +145,7 @@ def relations(
 
 def _adds(a: Action, pred: str) -> list[tuple[Atom, Formula]]:
     """Each add effect of `pred` in the action, with the formula that guards it."""
-    out: list[tuple[Atom, Formula]] = []
-    for e in a.effects:
-        if isinstance(e, When):
-            guard = And((a.precondition, e.condition))
-            adds = [s.atom for s in e.effects if isinstance(s, Add)]
-            out += [(atom, guard) for atom in adds if atom.pred == pred]
-        elif isinstance(e, Add) and e.atom.pred == pred:
-            out.append((e.atom, a.precondition))
-    return out
+    return [(s.atom, g) for s, g in _guarded(a) if isinstance(s, Add) and s.atom.pred == pred]
 
 
 Position = tuple[str, int]
@@ -172,26 +175,22 @@ def kinds(
     unbound: set[Position] = set()
     for a in actions:
         places: dict[Var, list[Position]] = {}
-        bound = _bound(a.precondition)
         for atom, _ in atoms_of(a.precondition):
             _place(atom, places)
-        for e in a.effects:
-            body = e.effects if isinstance(e, When) else (e,)
-            guard = _bound(e.condition) if isinstance(e, When) else set()
-            if isinstance(e, When):
-                for atom, _ in atoms_of(e.condition):
+        for simple, guard in _guarded(a):
+            if guard is not a.precondition:  # a conditional effect's condition
+                for atom, _ in atoms_of(guard):
                     _place(atom, places)
-            for simple in body:
-                _place(simple.atom, places)
-                if not isinstance(simple, Add):
-                    continue
-                for i, x in enumerate(simple.atom.args):
-                    at = (simple.atom.pred, i)
-                    if isinstance(x, Var):
-                        if x not in bound and x not in guard:
-                            unbound.add(at)
-                    else:
-                        seen.setdefault(at, set()).add(x.name)
+            _place(simple.atom, places)
+            if not isinstance(simple, Add):
+                continue
+            bound = _bound(guard)
+            for i, x in enumerate(simple.atom.args):
+                at = (simple.atom.pred, i)
+                if not isinstance(x, Var):
+                    seen.setdefault(at, set()).add(x.name)
+                elif x not in bound:
+                    unbound.add(at)
         for where in places.values():
             for other in where[1:]:
                 parent[find(other)] = find(where[0])
@@ -220,7 +219,7 @@ def _place(atom: Atom, places: dict[Var, list[Position]]) -> None:
 
 def _bound(f: Formula) -> set[Var]:
     """The variables of the positive atoms among a formula's conjuncts."""
-    return {x for c in conjuncts(f) if isinstance(c, Atom) for x in c.args if isinstance(x, Var)}
+    return {x for c in conjuncts(f) if isinstance(c, Atom) for x in c.variables()}
 
 
 class Kinds:
@@ -242,11 +241,13 @@ class Kinds:
         self, pred: str, params: tuple[str, ...], req: Formula, how: tuple[str, ...]
     ) -> tuple[Formula, tuple[str, ...]]:
         """R with a kind atom for each parameter that nothing else narrows."""
-        parts, found = list(conjuncts(req)), list(how)
+        added, found = [], list(how)
         for i, v in enumerate(params):
             n = self.cls.get((pred, i))
-            held = self.held.get(n) if n is not None and how[i] == UNIVERSE else None
-            if n is None or held is None or held >= self.everything:
+            if how[i] != UNIVERSE or n is None:
+                continue
+            held = self.held[n]
+            if held is None or held >= self.everything:
                 continue
             if n not in self.names:
                 name = f"{KIND_PREFIX}{pred}_{i + 1}"
@@ -254,9 +255,11 @@ class Kinds:
                     name += "_"
                 self.taken.add(name)
                 self.names[n] = name
-            parts.append(Atom(self.names[n], (Var(v),)))
+            added.append(Atom(self.names[n], (Var(v),)))
             found[i] = BY_KIND
-        return (And(tuple(parts)) if len(parts) > len(conjuncts(req)) else req), tuple(found)
+        if not added:
+            return req, how
+        return And((*conjuncts(req), *added)), tuple(found)
 
     def predicates(self) -> list[Predicate]:
         return [Predicate(p, 1, True, ("x",), is_type=True) for p in self.names.values()]

@@ -109,16 +109,14 @@ def _out_of_reach(run: Run, task: Task) -> list[Literal]:
     if run.verdict != "static_unmet":
         return []
     dynamic = {p.name for p in task.domain.dynamic}
-    texts = [str(x) for x in (run.goal_list[-1] if run.goal_list else ())]
-    texts += [f.needed for f in run.findings if not f.virtual]
-    out: dict[tuple[str, bool], Literal] = {}
-    for text in texts:
-        positive = not text.startswith("not ")
-        pred = text.removeprefix("not ").split("(")[0].strip()
-        if pred in dynamic:
-            atom = Atom(pred, ())
-            out.setdefault((pred, positive), atom if positive else Not(atom))
-    return list(out.values())
+    last = run.goal_list[-1] if run.goal_list else ()
+    kinds = [(atom_of(x).pred, isinstance(x, Atom)) for x in last]
+    # a finding keeps its literal as text: `not p(a,?b)` (static_check.show)
+    needs = [f.needed for f in run.findings if not f.virtual]
+    kinds += [(t.removeprefix("not ").split("(")[0], not t.startswith("not ")) for t in needs]
+    # `undoing` reads only the predicate and the polarity
+    wanted = [(p, pos) for p, pos in dict.fromkeys(kinds) if p in dynamic]
+    return [Atom(p, ()) if pos else Not(Atom(p, ())) for p, pos in wanted]
 
 
 def _kind(vset: VirtualSet, step) -> str | None:
