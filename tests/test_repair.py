@@ -16,6 +16,7 @@ from va2pddl.ground_kinds import ground_kinds as split_kinds
 from va2pddl.orchestrate import Run
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
+from va2pddl.repair.schema import unbalanced
 from va2pddl.static_check import Finding
 
 from .conftest import TEMPLATES, load, template
@@ -385,6 +386,43 @@ def test_a_missing_initial_fact_is_repaired_by_that_fact():
     assert [(c.kind, str(c.literal)) for c in best.changes] == [("add_fact", "ball(Ball3)")]
     assert best.plan_length > 0
     assert "Add ball(Ball3) to the initial state: then a plan of" in e.text
+
+
+def test_a_move_that_arrives_nowhere_is_repaired_by_its_lost_add_effect(tmp_path):
+    # drive leaves ?a and adds no `at` for the van: the slip of a removed add effect. The
+    # unbalanced action is the first place tried for the literal no action makes true
+    # (the per-atom rule makes at(van1, market) a lack of action: only unload adds `at`)
+    text = (ROADS / "domain.pddl").read_text(encoding="utf-8")
+    domain = tmp_path / "domain.pddl"
+    domain.write_text(text.replace("(not (at ?v ?a)) (at ?v ?b)", "(not (at ?v ?a))"))
+    task = api.load(domain, ROADS / "problem.pddl")
+    moves = [describe((c,)) for c in unbalanced(task, "at")]
+    assert moves == ["add at(?v, ?b) to the effects of drive"]
+    assert unbalanced(api.load(ROADS / "domain.pddl", ROADS / "problem.pddl"), "at") == []
+    e = api.explain(task)
+    assert e.status == "lack_of_action"
+    best = e.repairs[0]
+    assert [(c.kind, c.where, str(c.literal)) for c in best.changes] == [
+        ("add_effect", "drive", "at(v,b)")
+    ]
+    assert best.plan_length >= 3  # load, drive, unload at the least
+
+
+def test_an_unbalanced_action_is_a_fallback_for_a_layout(tmp_path):
+    # a ring needs `at` true: the unmatched delete of drive, put back with the other
+    # place, is offered once the main candidates (initial facts) are spent; never where
+    # drive is whole
+    text = (ROADS / "domain.pddl").read_text(encoding="utf-8")
+    domain = tmp_path / "domain.pddl"
+    domain.write_text(text.replace("(not (at ?v ?a)) (at ?v ?b)", "(not (at ?v ?a))"))
+    ring = ((_atom("at", "van1", "farm"),), (_atom("loaded", "crate1", "van1"),))
+    run = Run("layout", 2, "test", ring=ring, goal_list=())
+    for path, offered in ((domain, True), (ROADS / "domain.pddl", False)):
+        task = api.load(path, ROADS / "problem.pddl")
+        main, fallbacks = tiers(run, task, _vset(task))
+        found = [c for f in fallbacks for c in f if c.kind == "add_effect" and c.where == "drive"]
+        assert bool(found) == offered
+        assert not any(c.kind == "add_effect" for m in main for c in m)
 
 
 def test_no_repair_search_with_repairs_0(runner):

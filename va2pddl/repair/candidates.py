@@ -4,8 +4,10 @@ Each candidate is a tuple of Changes, meant to answer every cause of the run at 
 facts of peers.py and the fallbacks answer one); none is a repair until a planner has
 found a plan with it (search.py). Where they come from:
 - a lack of action (a full virtual step, or stage 3's `no_action_for`), for each predicate
-  and polarity: an action that undoes one making the opposite literal, the literal as an
-  effect of an action whose parameters can carry its arguments (then with one new
+  and polarity: the literal as an effect of an action that deletes more atoms of its
+  predicate than it adds (schema.unbalanced: a move that arrives nowhere), an action that
+  undoes one making the opposite literal, the literal as an effect of any other action
+  whose parameters can carry its arguments (then with one new
   parameter where none can; schema.py), or the facts set in the initial state, where one
   time is enough (never a goal literal: a plan of no steps says nothing of the cause);
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
@@ -17,7 +19,9 @@ found a plan with it (search.py). Where they come from:
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
 Fallbacks, tried only where no main candidate gave a plan: where a static precondition is
 unmet, an action that undoes one making the opposite of a literal out of reach (the
-subgoal, and its achievers' needs); an unmet static fact as an effect; an action whose
+subgoal, and its achievers' needs); for each predicate that the cause needs true, the
+deleted atom that an unbalanced action leaves unpaired, put back with another of its
+terms (schema.unbalanced); an unmet static fact as an effect; an action whose
 only effect is a missing literal (the virtual action made a normal one); a goal atom of
 the goal subset dropped.
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
@@ -35,7 +39,7 @@ from ..static_check import fill
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
 from .peers import missing_facts
-from .schema import effects, fits, new_action, param_kinds, roles, undoing
+from .schema import effects, fits, new_action, param_kinds, roles, unbalanced, undoing
 
 Literal = Atom | Not
 Candidate = tuple[Change, ...]
@@ -88,7 +92,10 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
         out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = list(dict.fromkeys(_ranked(out)))
-    rest: list[Candidate] = [(c,) for lit in _out_of_reach(run, task) for c in undoing(task, lit)]
+    reach = _out_of_reach(run, task)
+    rest: list[Candidate] = [(c,) for lit in reach for c in undoing(task, lit)]
+    made_true = [atom_of(x).pred for x in [*lacking, *layout, *reach] if isinstance(x, Atom)]
+    rest += [(c,) for p in dict.fromkeys(made_true) for c in unbalanced(task, p)]
     rest += _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]
     made = {(atom_of(x).pred, isinstance(x, Atom)) for x in [*lacking, *singles]}
@@ -152,8 +159,12 @@ def _lack_options(
 ) -> list[Candidate]:
     """For one predicate and polarity that no action makes so: effects and undoing
     actions, then facts."""
-    out: list[Candidate] = [(c,) for c in undoing(task, group[0])]
-    out += [(c,) for c in effects(task, steps, group[0])]
+    lit = group[0]
+    moves = {c.where for c in unbalanced(task, atom_of(lit).pred)} if isinstance(lit, Atom) else ()
+    made = effects(task, steps, lit)
+    out: list[Candidate] = [(c,) for c in made if c.where in moves]
+    out += [(c,) for c in undoing(task, lit)]
+    out += [(c,) for c in made if c.where not in moves]
     facts = tuple(_init_changes(group, init, goal))
     if facts:
         out.append(facts)

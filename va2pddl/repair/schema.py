@@ -224,3 +224,59 @@ def _fresh(head: str, taken: tuple[str, ...]) -> str:
 
 def _names(task: Task) -> tuple[str, ...]:
     return tuple(a.name for a in task.domain.actions)
+
+
+def unbalanced(task: Task, pred: str) -> list[Change]:
+    """Where an action deletes more atoms of `pred` than it adds (a move that leaves a place
+    and arrives nowhere), where some action adds `pred` too: each deleted atom that no
+    added one pairs with (the same term at a place), put back with one term replaced by
+    another term of the action that can stand there. An add effect left out of a move is
+    the usual slip: `push` deletes `at(?p, ?ppos)` and adds no `at` for ?p."""
+    made = {pos for b in task.domain.actions for e, pos in b.literal_effects() if e.pred == pred}
+    if made != {True, False}:
+        return []
+    where = roles(task)
+    out: list[tuple[bool, Change]] = []
+    for a in task.domain.actions:
+        if any(isinstance(e, When) for e in a.effects):
+            continue
+        dels = [e.atom for e in a.effects if isinstance(e, Del) and e.atom.pred == pred]
+        adds = [e.atom for e in a.effects if isinstance(e, Add) and e.atom.pred == pred]
+        if len(dels) <= len(adds):
+            continue
+        kinds = param_kinds(a, task)
+        terms = _terms(a)
+        for d in dels:
+            if any(x == y for b in adds for x, y in zip(d.args, b.args, strict=False)):
+                continue  # a move: the same object, another place
+            for i, t in enumerate(d.args):
+                for u in terms:
+                    if u == t or not _same_kind(t, u, kinds, where, task):
+                        continue
+                    atom = Atom(pred, (*d.args[:i], u, *d.args[i + 1 :]))
+                    change = _effect_change(a, atom, True, atom.args, None)
+                    if change is not None:
+                        out.append((type(t) is not type(u), change))
+    # a parameter for a parameter, a constant for a constant first
+    return list(dict.fromkeys(c for _other, c in sorted(out, key=lambda x: x[0])))
+
+
+def _terms(a: Action) -> list[Var | Const]:
+    """The parameters of an action, then the constants its precondition and effects name."""
+    atoms = [x for x, _p in atoms_of(a.precondition)] + [x for x, _p in a.literal_effects()]
+    consts = [t for x in atoms for t in x.args if isinstance(t, Const)]
+    return [*(Var(v) for v in a.params), *dict.fromkeys(consts)]
+
+
+def _same_kind(t, u, kinds: dict[str, set[Role]], where: dict[Role, set[str]], task) -> bool:
+    """Some object can stand both where t stands and where u stands (a constant stands
+    where it does in the initial facts' unary static places)."""
+    return bool(_can_be(t, kinds, where, task) & _can_be(u, kinds, where, task))
+
+
+def _can_be(t, kinds: dict[str, set[Role]], where: dict[Role, set[str]], task) -> set[str]:
+    if isinstance(t, Var):
+        return {o for o in task.objects if fits(kinds.get(t.name, set()), Const(o), where)}
+    unary = {p.name for p in task.domain.predicates if p.static and p.arity == 1}
+    places = [objs for (p, _i), objs in where.items() if p in unary and t.name in objs]
+    return set().union(*places) if places else {t.name}
