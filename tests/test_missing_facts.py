@@ -23,6 +23,7 @@ from va2pddl.missing_facts import (
 )
 from va2pddl.orchestrate import facts, stages
 from va2pddl.orchestrate.run import Run, Why
+from va2pddl.peers import odd
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
 from va2pddl.report.text import as_markdown
@@ -175,6 +176,40 @@ def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
         "one unmet static fact added]",
         "one static fact added]",
     ]
+
+
+#: gripper without ball(Ball3), and a plan once it is added
+NO_BALL = (PDDL / "gripper" / "domain.pddl", PDDL / "gripper" / "problem_no_ball_fact.pddl")
+WITH_BALL3 = (
+    "va_fact_ball(Ball3)",
+    "pick(Ball1, roomA, left)",
+    "pick(Ball2, roomA, right)",
+    "move(roomA, roomB)",
+    "drop(Ball1, roomB, left)",
+    "drop(Ball2, roomB, right)",
+    "move(roomB, roomA)",
+    "pick(Ball3, roomA, left)",
+    "move(roomA, roomB)",
+    "drop(Ball3, roomB, left)",
+)
+
+
+def test_the_facts_that_peers_have_are_tried_before_every_candidate():
+    # of 15 candidates (room(Ball1), gripper(roomA), ...) only ball(Ball3) puts an object
+    # where its peers stand and it does not: it is tried alone first
+    task = api.load(*NO_BALL)
+    found = near_misses(task).atoms
+    assert len(found) > 1 and odd(task, found) == (atom("ball(Ball3)"),)
+    fake = Scripted([NO, plan(*WITH_BALL3, optimal=False)])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
+    missing, _ = facts.missing_fact(c)
+    assert missing is not None and missing.fact == atom("ball(Ball3)")
+    assert [x.goal.split(" [")[1] for x in c.calls] == [
+        "one static fact added, that peers have]",
+        "one static fact added]",
+    ]
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert offered == {f"{MAY_PREFIX}ball(Ball3)"}
 
 
 def test_after_a_named_try_without_an_answer_no_wider_one_is_made():

@@ -14,6 +14,7 @@ from ..defaults import FACTS_SECONDS
 from ..dsl.syntax import Atom
 from ..engines import Outcome
 from ..missing_facts import added_facts, near_misses, with_fact_actions
+from ..peers import odd
 from ..static_check import instance_of
 from ..virtual import at_most_one
 from .calls import Caller
@@ -21,6 +22,7 @@ from .run import Missing
 
 ONE = " [one static fact added]"
 NAMED = " [one unmet static fact added]"
+ODD = " [one static fact added, that peers have]"
 
 
 def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | None, str]:
@@ -28,7 +30,9 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | Non
     report where the search ended without an answer. The candidates that match an unmet
     static atom the stages `named` are tried first: where one of them does it, it is the
     one reported (the paper's Case 3 names isCard(key14), and keyDoor(key12, door14) would
-    do as well); the others only where those are proved not to."""
+    do as well). Then those that put an object where its peers stand and it does not
+    (peers.odd: grid's `place(node0-2)`, where every other node is a place, before a lock
+    of another shape); the others only where those are proved not to."""
     found = near_misses(c.task)
     if not found.atoms:
         return None, ""
@@ -37,10 +41,15 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | Non
         f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks{cut}"
     )
     first = tuple(a for a in found.atoms if any(instance_of(x, a) for x in named))
-    one = _call(c, first, NAMED) if first else None
-    # after a named try without an answer, one with more candidates would fare no better
-    if one is None or (one.status == "unsolvable" and len(first) < len(found.atoms)):
-        one = _call(c, found.atoms, ONE)
+    one: Outcome | None = None
+    tried: set[Atom] = set()
+    for atoms, tag in ((first, NAMED), (odd(c.task, found.atoms), ODD), (found.atoms, ONE)):
+        if one is not None and one.status != "unsolvable":
+            break  # a plan, or a try that ran out: one with more candidates fares no better
+        if atoms and not set(atoms) <= tried:
+            one = _call(c, atoms, tag)
+            tried |= set(atoms)
+    assert one is not None  # the last tier holds every candidate
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
         return Missing(fact, one.planner), ""

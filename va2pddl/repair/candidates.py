@@ -1,7 +1,7 @@
 """candidates(run, task, vset) -> the changes that might make the task solvable, best first.
 
 Each candidate is a tuple of Changes, meant to answer every cause of the run at once (the
-facts of peers.py and the fallbacks answer one); none is a repair until a planner has
+facts of va2pddl/peers.py and the fallbacks answer one); none is a repair until a planner has
 found a plan with it (search.py). Where they come from:
 - a lack of action (a full virtual step, or stage 3's `no_action_for`), for each predicate
   and polarity: the literal as an effect of an action that deletes more atoms of its
@@ -15,7 +15,7 @@ found a plan with it (search.py). Where they come from:
 - a static precondition unmet: its static facts added, a variable in them filled with the
   objects that fit;
 - any cause: initial facts that an object the explanation names lacks where its peers
-  have them (peers.py: a node that is no `place`, a truck that is nowhere);
+  have them (va2pddl/peers.py: a node that is no `place`, a truck that is nowhere);
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
 Fallbacks, tried only where no main candidate gave a plan: where a static precondition is
 unmet, an action that undoes one making the opposite of a literal out of reach (the
@@ -35,10 +35,10 @@ from itertools import combinations, islice, product
 from ..dsl.syntax import Atom, Const, Not, Var, atom_of
 from ..model import FULL, SEMI, Task
 from ..orchestrate import Run
+from ..peers import missing_facts
 from ..static_check import fill
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
-from .peers import missing_facts
 from .schema import effects, fits, new_action, param_kinds, roles, unbalanced, undoing
 
 Literal = Atom | Not
