@@ -147,13 +147,40 @@ def test_no_binding_puts_one_variable_where_two_objects_stand():
                 assert x != y, c.sentence()
 
 
-def test_a_goal_literal_is_never_offered_as_an_initial_fact():
+def test_a_goal_literal_no_action_makes_is_never_offered_as_an_initial_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)
     goal_atom = task.problem.goal[0]
     run = _lack_run(task, vset, [goal_atom])
     for cand in candidates(run, task, vset):
         assert all(not (c.kind == "add_fact" and c.literal == goal_atom) for c in cand)
+
+
+def test_a_goal_literal_in_a_ring_is_offered_after_the_other_facts():
+    # a fact left out that the goal states as holding already (briefcaseworld without
+    # at(o0, l1)): put back, it breaks the ring as well as the ring's other atom does
+    task = api.load(*NO_BALL)
+    goal_atom = task.problem.goal[0]
+    ring = ((goal_atom,), (_atom("carry", "Ball1", "left"),))
+    run = Run("layout", 2, "test", ring=ring, goal_list=(task.problem.goal,))
+    singles = [c[0].literal for c in candidates(run, task, _vset(task)) if len(c) == 1]
+    assert goal_atom in singles
+    assert singles.index(_atom("carry", "Ball1", "left")) < singles.index(goal_atom)
+
+
+def test_a_repair_whose_plan_is_empty_because_of_a_goal_fact_is_none():
+    # a solver that answers every candidate with a plan of no steps: only the candidates
+    # without a goal literal are kept (ball(Ball3) here, which the peers suggest)
+    task = api.load(*NO_BALL)
+    goal = task.problem.goal
+
+    def empty(problem, planner, timeout):
+        return Outcome("solved", planner.name, plan=())
+
+    run = Run("layout", 2, "test", ring=((goal[0],),), goal_list=(goal,))
+    found = search(run, task, _vset(task), empty, PLANNERS["fd-greedy"], Bounds(20, want=20))
+    assert describe((Change("add_fact", "init", goal[0]),)) in [c.goal for c in found.calls]
+    assert found.found and not any(c.literal in goal for r in found.found for c in r.changes)
 
 
 def test_an_effect_is_bound_only_to_parameters_that_can_carry_the_arguments():

@@ -9,9 +9,11 @@ found a plan with it (search.py). Where they come from:
   undoes one making the opposite literal, the literal as an effect of any other action
   whose parameters can carry its arguments (then with one new
   parameter where none can; schema.py), or the facts set in the initial state, where one
-  time is enough (never a goal literal: a plan of no steps says nothing of the cause);
+  time is enough (never a goal literal: that no action makes it is the cause);
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
-  subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses);
+  subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses), a goal
+  literal last (a fact left out that the goal states as holding already; search.py
+  keeps no plan of no steps);
 - a static precondition unmet: its static facts added, a variable in them filled with the
   objects that fit;
 - any cause: initial facts that an object the explanation names lacks where its peers
@@ -82,13 +84,13 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         if statics:
             groups.append(statics)
     out = (_combined(groups) if groups else []) + instead
-    facts = _init_changes(layout, init, goal)
+    facts = _init_changes(layout, init, goal, goal_last=True)
     if facts:
         sets = [c for k in range(1, MAX_LAYOUT_FACTS + 1) for c in combinations(facts, k)]
         base = out or [()]
         out = out + [b + s for s in sets[:MAX_COMBINATIONS] for b in base][:MAX_COMBINATIONS]
     lost = missing_facts(task, _cause_objects(run, lits))
-    out += [(c,) for c in _init_changes(list(lost), init, goal)]
+    out += [(c,) for c in _init_changes(list(lost), init, goal, goal_last=True)]
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
         out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = list(dict.fromkeys(_ranked(out)))
@@ -140,18 +142,22 @@ def _grouped(lits: list[Literal]) -> list[list[Literal]]:
     return list(groups.values())
 
 
-def _init_changes(lits: list[Literal], init: set[Atom], goal) -> list[Change]:
+def _init_changes(
+    lits: list[Literal], init: set[Atom], goal, goal_last: bool = False
+) -> list[Change]:
     """The initial-state edits that make each literal hold at the start, where it does not;
-    never a goal literal's (a plan of no steps says nothing about the cause)."""
-    out = []
+    a goal literal's only with `goal_last`, after the others."""
+    out: list[Change] = []
+    last: list[Change] = []
     for lit in dict.fromkeys(lits):
-        if lit in goal:
+        if lit in goal and not goal_last:
             continue
+        to = last if lit in goal else out
         if isinstance(lit, Not) and lit.atom in init:
-            out.append(Change(REMOVE_FACT, "init", lit.atom))
+            to.append(Change(REMOVE_FACT, "init", lit.atom))
         elif isinstance(lit, Atom) and lit not in init:
-            out.append(Change(ADD_FACT, "init", lit))
-    return out
+            to.append(Change(ADD_FACT, "init", lit))
+    return out + last
 
 
 def _lack_options(

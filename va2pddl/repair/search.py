@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from unified_planning.exceptions import UPException
 
 from ..defaults import MAX_REPAIR_CALLS, REPAIR_CALL_SECONDS, REPAIR_SECONDS, WANTED
+from ..dsl.syntax import Atom, Not
 from ..engines import Outcome, Planner
 from ..errors import Va2pddlError
 from ..model import Task
@@ -172,6 +173,13 @@ def _verify(
     )
     if o.status != "solved" or o.plan is None:
         return None, call
-    if not o.plan and any(c.kind == "remove_goal" for c in cand):
-        return None, call  # the other goal atoms hold at the start: that says nothing
+    goal = set(task.problem.goal) if task.problem else set()
+    if not o.plan and any(c.kind == "remove_goal" or _states(goal, c) for c in cand):
+        return None, call  # the goal holds at the start because of the change: no cause
     return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
+
+
+def _states(goal: set, c: Change) -> bool:
+    """The change adds or removes a fact that the goal states."""
+    lit = c.literal
+    return isinstance(lit, Atom) and bool({lit, Not(lit)} & goal)
