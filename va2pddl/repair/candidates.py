@@ -21,9 +21,9 @@ found a plan with it (search.py). Where they come from:
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
 Fallbacks, tried only where no main candidate gave a plan: where a static precondition is
 unmet, an action that undoes one making the opposite of a literal out of reach (the
-subgoal, and its achievers' needs); for each predicate that the cause needs true, the
-deleted atom that an unbalanced action leaves unpaired, put back with another of its
-terms (schema.unbalanced); an unmet static fact as an effect; an action whose
+subgoal, and its achievers' needs); for each predicate that a layout or the literals out
+of reach need true, the deleted atom that an unbalanced action leaves unpaired, put back
+with another of its terms (schema.unbalanced); an unmet static fact as an effect; an action whose
 only effect is a missing literal (the virtual action made a normal one); a goal atom of
 the goal subset dropped.
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
@@ -96,7 +96,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     main = list(dict.fromkeys(_ranked(out)))
     reach = _out_of_reach(run, task)
     rest: list[Candidate] = [(c,) for lit in reach for c in undoing(task, lit)]
-    made_true = [atom_of(x).pred for x in [*lacking, *layout, *reach] if isinstance(x, Atom)]
+    # a lack of action has them among its main candidates already, bound to its atoms
+    made_true = [atom_of(x).pred for x in [*layout, *reach] if isinstance(x, Atom)]
     rest += [(c,) for p in dict.fromkeys(made_true) for c in unbalanced(task, p)]
     rest += _static_effects(task, steps, statics)
     singles = [cand[0].literal for cand in statics if len(cand) == 1]
