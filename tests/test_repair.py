@@ -264,6 +264,30 @@ def _layout_run(task):
     return Run("layout", 2, "test", ring=ring, goal_list=(task.problem.goal,))
 
 
+def test_a_goal_fact_ranks_after_another_fact_even_with_a_shorter_plan():
+    task = api.load(*NO_BALL)
+    goal = task.problem.goal
+    move = Step("move", ("roomA", "roomB"))
+
+    def shorter_with_goal(problem, planner, timeout):
+        init = {
+            str(k).replace(" ", "")
+            for k, v in problem.initial_values.items()
+            if v.bool_constant_value()
+        }
+        n = 1 if str(goal[0]) in init else 5
+        return Outcome("solved", planner.name, plan=(move,) * n)
+
+    run = Run("layout", 2, "test", ring=((goal[0],),), goal_list=(goal,))
+    bounds = Bounds(20, want=20)
+    found = search(run, task, _vset(task), shorter_with_goal, PLANNERS["fd-greedy"], bounds)
+    singles = [r for r in found.found if r.size == 1]
+    with_goal = [i for i, r in enumerate(singles) if r.changes[0].literal == goal[0]]
+    assert with_goal and singles[with_goal[0]].plan_length == 1
+    others = [i for i, r in enumerate(singles) if r.changes[0].kind == "add_fact"]
+    assert len(others) > 1 and max(others) == with_goal[0]  # the goal fact is the last
+
+
 def test_the_search_keeps_only_what_the_planner_solved_and_skips_supersets():
     task = api.load(*NO_BALL)
     vset = _vset(task)

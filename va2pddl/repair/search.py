@@ -145,7 +145,11 @@ def search(
             found.append(repair)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
-    found.sort(key=lambda r: (*rank(r.changes), r.plan_cost))  # stable: then the try order
+    goal = set(task.problem.goal) if task.problem else set()
+    # a goal fact put at the start last at equal rank: its plan is shorter for that alone
+    found.sort(
+        key=lambda r: (*rank(r.changes), any(_states(goal, c) for c in r.changes), r.plan_cost)
+    )
     return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), searched=True)
 
 
