@@ -245,13 +245,13 @@ def unbalanced(task: Task, pred: str) -> list[Change]:
         if len(dels) <= len(adds):
             continue
         kinds = param_kinds(a, task)
-        terms = _terms(a)
+        can_be = {t: _can_be(t, kinds, where, task) for t in _terms(a)}
         for d in dels:
             if any(x == y for b in adds for x, y in zip(d.args, b.args, strict=False)):
                 continue  # a move: the same object, another place
             for i, t in enumerate(d.args):
-                for u in terms:
-                    if u == t or not _same_kind(t, u, kinds, where, task):
+                for u in can_be:
+                    if u == t or not can_be[t] & can_be[u]:  # no object stands at both
                         continue
                     atom = Atom(pred, (*d.args[:i], u, *d.args[i + 1 :]))
                     change = _effect_change(a, atom, True, atom.args, None)
@@ -268,13 +268,9 @@ def _terms(a: Action) -> list[Var | Const]:
     return [*(Var(v) for v in a.params), *dict.fromkeys(consts)]
 
 
-def _same_kind(t, u, kinds: dict[str, set[Role]], where: dict[Role, set[str]], task) -> bool:
-    """Some object can stand both where t stands and where u stands (a constant stands
-    where it does in the initial facts' unary static places)."""
-    return bool(_can_be(t, kinds, where, task) & _can_be(u, kinds, where, task))
-
-
 def _can_be(t, kinds: dict[str, set[Role]], where: dict[Role, set[str]], task) -> set[str]:
+    """The objects that can stand where the term stands: a parameter's by its kinds, a
+    constant's those that share its unary static places in the initial facts."""
     if isinstance(t, Var):
         return {o for o in task.objects if fits(kinds.get(t.name, set()), Const(o), where)}
     unary = {p.name for p in task.domain.predicates if p.static and p.arity == 1}

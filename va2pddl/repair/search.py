@@ -113,6 +113,7 @@ def search(
         )
         progress(f"  {why}")
         return Repairs((), 0, len(cands), why, searched=True)
+    goal = set(task.problem.goal) if task.problem else set()
     start = time.perf_counter()
     found: list[Repair] = []
     calls: list[Call] = []
@@ -139,13 +140,12 @@ def search(
             skipped += 1
             continue
         limit = min(left, bounds.call_seconds)
-        repair, call = _verify(task, cand, solver, planner, limit, progress)
+        repair, call = _verify(task, goal, cand, solver, planner, limit, progress)
         calls.append(call)
         if repair is not None:
             found.append(repair)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
-    goal = set(task.problem.goal) if task.problem else set()
     # a goal fact put at the start last at equal rank: its plan is shorter for that alone
     found.sort(
         key=lambda r: (*rank(r.changes), any(_states(goal, c) for c in r.changes), r.plan_cost)
@@ -154,7 +154,13 @@ def search(
 
 
 def _verify(
-    task: Task, cand: Candidate, solver: Solver, planner: Planner, limit: float, progress
+    task: Task,
+    goal: set,
+    cand: Candidate,
+    solver: Solver,
+    planner: Planner,
+    limit: float,
+    progress,
 ) -> tuple[Repair | None, Call]:
     what = describe(cand)
     progress(f"  repair: {what}")
@@ -177,7 +183,6 @@ def _verify(
     )
     if o.status != "solved" or o.plan is None:
         return None, call
-    goal = set(task.problem.goal) if task.problem else set()
     if not o.plan and any(c.kind == "remove_goal" or _states(goal, c) for c in cand):
         return None, call  # the goal holds at the start because of the change: no cause
     return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
