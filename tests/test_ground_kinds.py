@@ -96,7 +96,7 @@ def test_the_papers_counts_hold_per_schema():
     "kw, status",
     [
         ({}, "lack_of_action"),
-        ({"ground_kinds": False}, "static_unmet"),
+        ({"ground_kinds": False}, "lack_of_action"),
         ({"mode": "naive"}, "static_unmet"),
     ],
     ids=["fast", "schema-kinds", "naive"],
@@ -104,11 +104,15 @@ def test_the_papers_counts_hold_per_schema():
 def test_an_action_missing_for_one_kind_of_object(kw, status):
     """No action unloads: `at` is still added, by drive, for vans only. Per ground atom, no
     action makes at(crate1, market) true; per schema, the paper's rule makes at's virtual
-    actions semi and the run ends on a type that crate1 lacks."""
+    actions semi and stage 3 ends on a type that crate1 lacks. In the fast mode the fact
+    search then proves that no one static fact gives a plan, so stage 3's blocked literal
+    is a lack of action too (orchestrate/facts.blocked_lack); the paper's mode keeps Table
+    6's verdict."""
     e = api.explain(api.load(ROADS / "domain_no_unload.pddl", ROADS / "problem.pddl"), **kw)
     assert e.status == status
-    if status == "lack_of_action":
+    if not kw:
         assert [str(s) for s in e.virtual_steps] == ["full_e_at(crate1, market)"]
-        assert "no action makes at(crate1, market) true" in e.text
     else:
-        assert e.static_unmet == ("vehicle(crate1)",)
+        assert e.stage == 3 and e.static_unmet == ("vehicle(crate1)",)
+    if status == "lack_of_action":
+        assert "no action makes at(crate1, market) true" in e.text

@@ -5,6 +5,7 @@ tests, the real planners on the bundled PDDL templates."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -21,13 +22,13 @@ from va2pddl.missing_facts import (
     near_misses,
     with_fact_actions,
 )
-from va2pddl.orchestrate import facts, stages
+from va2pddl.orchestrate import facts
 from va2pddl.orchestrate.run import Run, Why
 from va2pddl.peers import odd
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
 from va2pddl.report.text import as_markdown
-from va2pddl.static_check import instance_of
+from va2pddl.static_check import Finding, instance_of
 
 from .conftest import TEMPLATES, template
 from .test_orchestrate import NO, Scripted, atom, plan
@@ -133,8 +134,9 @@ def test_the_task_with_fact_actions_reads_the_copies():
 
 def test_the_fact_that_gives_a_plan_is_named():
     c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
-    missing, note = facts.missing_fact(c)
-    assert missing is not None and note == ""
+    found = facts.missing_fact(c)
+    missing = found.missing
+    assert missing is not None and found.note == "" and found.ruled_out == 0
     assert missing.fact == atom("road(depot,market)") and missing.planner == "fd-greedy"
     assert [(x.purpose, x.goal) for x in c.calls] == [
         ("facts", "at(crate1,market) [one static fact added]")
@@ -143,21 +145,21 @@ def test_the_fact_that_gives_a_plan_is_named():
 
 def test_a_call_without_an_answer_names_no_fact_and_says_so():
     c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
-    missing, note = facts.missing_fact(c)
-    assert missing is None
-    assert note.startswith("the search for a missing static fact ended timeout")
+    found = facts.missing_fact(c)
+    assert found.missing is None and found.ruled_out == 0
+    assert found.note.startswith("the search for a missing static fact ended timeout")
 
 
-def test_no_plan_with_any_one_fact_claims_nothing():
+def test_a_proof_that_no_one_fact_gives_a_plan_rules_every_candidate_out():
     c, _ = roads_caller([NO])
-    assert facts.missing_fact(c) == (None, "")
+    assert facts.missing_fact(c) == facts.Search(ruled_out=6, planner="fd-greedy")
     assert len(c.calls) == 1
 
 
 def test_the_facts_the_stages_named_are_tried_alone_first():
     c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
     into_market = Atom("road", (Var("a"), Const("market")))
-    missing, _ = facts.missing_fact(c, (into_market,))
+    missing = facts.missing_fact(c, (into_market,)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
     assert [x.goal for x in c.calls] == ["at(crate1,market) [one unmet static fact added]"]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
@@ -170,7 +172,7 @@ def test_the_facts_the_stages_named_are_tried_alone_first():
 
 def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
     c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False)])
-    missing, _ = facts.missing_fact(c, (atom("road(market,market)"),))
+    missing = facts.missing_fact(c, (atom("road(market,market)"),)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
     assert [x.goal.split(" [")[1] for x in c.calls] == [
         "one unmet static fact added]",
@@ -202,7 +204,7 @@ def test_the_facts_that_peers_have_are_tried_before_every_candidate():
     assert len(found) > 1 and odd(task, found) == (atom("ball(Ball3)"),)
     fake = Scripted([NO, plan(*WITH_BALL3, optimal=False)])
     c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
-    missing, _ = facts.missing_fact(c)
+    missing = facts.missing_fact(c).missing
     assert missing is not None and missing.fact == atom("ball(Ball3)")
     assert [x.goal.split(" [")[1] for x in c.calls] == [
         "one static fact added, that peers have]",
@@ -214,35 +216,69 @@ def test_the_facts_that_peers_have_are_tried_before_every_candidate():
 
 def test_after_a_named_try_without_an_answer_no_wider_one_is_made():
     c, _ = roads_caller([Outcome("timeout", "fake", reason="the time limit was reached")])
-    missing, note = facts.missing_fact(c, (atom("road(market,market)"),))
-    assert missing is None and "ended timeout" in note and len(c.calls) == 1
+    found = facts.missing_fact(c, (atom("road(market,market)"),))
+    assert found.missing is None and "ended timeout" in found.note and len(c.calls) == 1
 
 
 def test_a_lack_of_action_that_no_static_fact_blocks_is_not_searched():
     c, fake = roads_caller([])
     out = Run("lack_of_action", 1, "fd-greedy")
-    assert stages._with_missing(c, out) is out and c.calls == []
+    assert facts.with_missing(c, out) is out and c.calls == []
 
 
 def test_a_large_task_is_not_searched(monkeypatch):
     monkeypatch.setattr(orch.Caller, "large", property(lambda _c: True))
     c, _ = roads_caller([])
     out = Run("layout", 2, "fd-greedy")
-    assert stages._with_missing(c, out) is out and c.calls == []
+    assert facts.with_missing(c, out) is out and c.calls == []
 
 
 def test_no_search_is_made_when_the_run_s_time_is_spent():
     c, _ = roads_caller([], timeout=1e-9)
     out = Run("unexplained", 2, "fd-greedy", why=Why.TIMEOUT, reason="stage 2 stopped")
-    assert stages._with_missing(c, out) is out and c.calls == []
+    assert facts.with_missing(c, out) is out and c.calls == []
 
 
 def test_an_unexplained_run_with_a_missing_fact_becomes_a_static_cause():
     c, _ = roads_caller([plan(*VIA_ROAD, optimal=False)])
     out = Run("unexplained", 3, "fd-greedy", why=Why.NO_STATIC_CAUSE, reason="none found")
-    out = stages._with_missing(c, out)
+    out = facts.with_missing(c, out)
     assert out.verdict == "static_unmet" and out.why is None and out.missing is not None
     assert any("the stages ended without a cause (none found)" in n for n in out.notes)
+
+
+#: stage 3 on the roads task without a road away from the depot: no drive reaches market
+INTO_MARKET = Finding(
+    (Atom("road", (Var("a"), Const("market"))),), "drive(van1,?a,market)", "at(van1,market)", None
+)
+
+
+def _blocked(finding: Finding = INTO_MARKET) -> Run:
+    goal_list = ((atom("at(crate1,market)"),), (atom("at(van1,market)"),))
+    return Run("static_unmet", 3, "fd-greedy", goal_list=goal_list, findings=(finding,))
+
+
+def test_blocked_achievers_and_no_one_fact_that_helps_are_a_lack_of_action():
+    c, _ = roads_caller([NO, NO])
+    out = facts.with_missing(c, _blocked())
+    assert out.verdict == "lack_of_action" and out.no_action == (atom("at(van1,market)"),)
+    assert out.findings == (INTO_MARKET,) and out.ruled_out == 6 and out.missing is None
+    assert any(n.startswith("no one of the 6 static facts") for n in out.notes)
+
+
+def test_without_a_proof_for_every_candidate_the_static_verdict_stays():
+    timeout = Outcome("timeout", "fake", reason="the time limit was reached")
+    c, _ = roads_caller([NO, timeout])
+    out = facts.with_missing(c, _blocked())
+    assert out.verdict == "static_unmet" and out.no_action == () and out.ruled_out == 0
+
+
+def test_a_need_one_level_down_is_not_made_a_lack_of_action():
+    # the finding is of an achiever's precondition, not of the last subgoal itself
+    deeper = replace(INTO_MARKET, needed_by="unload(crate1,van1,market)")
+    c, _ = roads_caller([NO, NO])
+    out = facts.with_missing(c, _blocked(deeper))
+    assert out.verdict == "static_unmet" and out.ruled_out == 6
 
 
 def test_the_check_runs_after_a_verdict_only_once_stage_0_proved_no_plan():
@@ -271,6 +307,34 @@ def test_a_removed_static_fact_is_named_and_its_plan_found():
     said = "Static fact whose addition gives a plan"
     assert f"{said}: `in-city(office2,city1)`" in as_markdown(e)
     assert f"<h2>{said}</h2><p><code>in-city(office2,city1)</code>" in as_html(e)
+
+
+BELTS = PDDL / "belts"
+
+
+def test_a_part_that_must_ride_against_its_belt_lacks_an_action():
+    # each part stands downstream of its press; an added belt would bring back one part,
+    # not both: the calls prove it, and the lack is of an action that carries a part back
+    e = api.explain(api.load(BELTS / "domain.pddl", BELTS / "problem_upstream.pddl"), timeout=120)
+    report = e.to_dict()
+    assert report["status"] == "lack_of_action" and report["stage"] == 3
+    (lit,) = report["no_action_for"]
+    assert lit in ("at(x,a0)", "at(y,b0)")
+    assert report["static_unmet"] == [f"belt(?a,{lit[-3:-1]})"]
+    assert "the actions that have such an effect are blocked by static facts:" in e.text
+    assert any(n.startswith("no one of the 36 static facts") for n in report["notes"])
+    assert e.confirmed and report["missing_fact"] is None
+    # no single belt is tried again as a repair; the best one carries a part back
+    tried = [x for x in e.calls if x.purpose == "repair"]
+    assert tried and not any("belt(" in x.goal for x in tried)
+    best = report["repairs"][0]["changes"]
+    assert [(x["kind"], x["where"]) for x in best] == [("add_action", "undo_ride")]
+
+
+def test_in_the_paper_s_mode_the_blocked_belt_stays_a_static_precondition():
+    task = api.load(BELTS / "domain.pddl", BELTS / "problem_upstream.pddl")
+    e = api.explain(task, mode="naive", timeout=120, repair=NO_REPAIR)
+    assert (e.status, e.stage) == ("static_unmet", 3) and e.no_action == ()
 
 
 def test_case_3_s_missing_fact_is_the_one_stage_3_names():

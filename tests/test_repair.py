@@ -5,6 +5,7 @@ each repair checked again by another planner on the PDDL that --repair-out write
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -197,9 +198,9 @@ def test_an_effect_is_bound_only_to_parameters_that_can_carry_the_arguments():
     assert {str(c.literal.args[1]) for c in on_drive} <= {"a", "b"}
 
 
-def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit():
+def _no_road_into_market():
+    """The roads task without a road away from the depot, and stage 3's verdict on it."""
     task = api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl")
-    vset = _vset(task)
     finding = Finding(
         (Atom("road", (Var("a"), Const("market"))),),
         "drive(van1,?a,market)",
@@ -208,6 +209,12 @@ def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit(
         open=("a",),
     )
     run = Run("static_unmet", 3, "test", findings=(finding,), goal_list=(task.problem.goal,))
+    return task, run
+
+
+def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit():
+    task, run = _no_road_into_market()
+    vset = _vset(task)
     main, fallbacks = tiers(run, task, vset)
     assert all(c.kind == "add_fact" for cand in main for c in cand)
     facts = {c.literal for cand in main for c in cand}
@@ -216,6 +223,18 @@ def test_a_variable_in_an_unmet_static_fact_is_filled_with_the_objects_that_fit(
     # the fallbacks: the fact as an effect, or an action whose only effect it is
     assert {c.kind for cand in fallbacks for c in cand} <= {"add_effect", "add_action"}
     assert any(c.kind == "add_action" for cand in fallbacks for c in cand)
+
+
+def test_static_facts_proved_to_give_no_plan_alone_are_not_tried_again():
+    # the fact search proved that no one near miss gives a plan (orchestrate/facts.py):
+    # the repair search tries no single road fact, only the other changes
+    task, run = _no_road_into_market()
+    vset = _vset(task)
+    before = [c for x in tiers(run, task, vset) for c in x]
+    after = [c for x in tiers(replace(run, ruled_out=6), task, vset) for c in x]
+    one_road = [c for c in before if len(c) == 1 and c[0].kind == "add_fact"]
+    assert one_road and all(c[0].literal.pred == "road" for c in one_road)
+    assert after == [c for c in before if c not in one_road]
 
 
 def test_a_literal_out_of_reach_is_first_answered_by_an_action_from_elsewhere():

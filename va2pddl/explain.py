@@ -267,6 +267,9 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
         lines.append("lack of action:")
         need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
         lines += [_no_action(lit, f"{need} needs it") for lit in run.no_action]
+        if run.findings and not full:  # its actions blocked (orchestrate/facts.blocked_lack)
+            lines.append("the actions that have such an effect are blocked by static facts:")
+            lines += [f"  {line}" for line in _static(run)]
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
         if run.findings and not full:
@@ -275,7 +278,7 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
     if run.verdict == "static_unmet" and run.findings:
         lines.append("static precondition unmet:")
         lines += [f"  {line}" for line in _static(run)]
-    if run.goal_list and run.verdict != "lack_of_action":
+    if run.goal_list and (run.verdict != "lack_of_action" or run.no_action and run.findings):
         chain = " -> ".join(show_goal(g) for g in run.goal_list)
         lines.append(f"goal list: {spaced(chain)}")
     semi = _once(s for s in plan if s.kind == SEMI)
@@ -322,6 +325,8 @@ def _static(run: Run) -> list[str]:
     """Case 3's sentence, for any domain: A cannot be done because S does not hold, yet
     the plan needs L for B."""
     lines = []
+    # a subgoal of the goal list after the first is needed by the plan one level up
+    goal = "the goal needs" if len(run.goal_list) < 2 else "a plan one level up needs"
     for f in run.findings:
         atoms = " and ".join(spaced(show(a)) for a in f.unmet) or "its static preconditions"
         verb = "does" if len(f.unmet) == 1 else "do"
@@ -340,7 +345,7 @@ def _static(run: Run) -> list[str]:
         else:
             lines.append(
                 f"{spaced(f.achiever)} cannot be done{some} because {atoms} {verb} not "
-                f"hold, yet the goal needs {spaced(f.needed)}"
+                f"hold, yet {goal} {spaced(f.needed)}"
             )
     return lines
 

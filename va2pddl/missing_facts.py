@@ -50,8 +50,7 @@ def near_misses(task: Task) -> Candidates:
     """The ground static atoms that are no fact and the only static precondition that
     some grounding of a normal action lacks (see the module's docstring)."""
     assert task.problem is not None
-    statics = {p.name for p in task.domain.predicates if p.static and not p.is_type}
-    statics = {s for s in statics if not s.startswith("va_")}  # va2pddl's own, as va_equal
+    statics = _candidate_predicates(task)
     negated = _negated(task.domain.actions)
     every_static = {p.name for p in task.domain.predicates if p.static}
     facts = facts_by_predicate(task.problem)
@@ -94,6 +93,28 @@ def _omitting(s: Atom, rest: list[Atom], neg: list[Atom], join, facts, objects):
             if len(out) > MAX_PER_OMISSION:
                 return None
     return list(out)
+
+
+def covered(task: Task) -> frozenset[str]:
+    """The static predicates whose every fact, added alone, either is a near miss or makes
+    no new grounding of a precondition hold: where a proof shows that no near miss gives a
+    plan, no one fact of them does (repair/candidates.py). A predicate that a precondition
+    reads negated, or an effect's condition reads, is not covered; nor is one of no
+    arguments, which near_misses leaves out."""
+    conditions = {
+        x.pred
+        for a in task.domain.actions
+        for e in a.effects
+        if isinstance(e, When)
+        for x, _ in atoms_of(e.condition)
+    }
+    out = _candidate_predicates(task) - _negated(task.domain.actions) - conditions
+    return frozenset(p for p in out if task.domain.predicate(p).arity > 0)
+
+
+def _candidate_predicates(task: Task) -> set[str]:
+    statics = {p.name for p in task.domain.predicates if p.static and not p.is_type}
+    return {s for s in statics if not s.startswith("va_")}  # va2pddl's own, as va_equal
 
 
 def _holds(atom: Atom, facts) -> bool:
@@ -186,6 +207,7 @@ __all__ = [
     "HAS_PREFIX",
     "MAY_PREFIX",
     "added_facts",
+    "covered",
     "near_misses",
     "with_fact_actions",
 ]

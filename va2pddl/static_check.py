@@ -345,6 +345,11 @@ def _show(a: Action, theta: Binding) -> str:
     return show(fill(Atom(a.name, tuple(Var(p) for p in a.params)), theta))
 
 
+def shown(lit: Atom | Not) -> str:
+    """A literal as a finding's `needed` shows it: `not p(a,?b)`."""
+    return _lit(lit, {})
+
+
 def _lit(lit: Atom | Not, theta: Binding) -> str:
     atom = lit.atom if isinstance(lit, Not) else lit
     text = show(fill(atom, theta))

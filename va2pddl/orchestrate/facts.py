@@ -10,24 +10,96 @@ task has no plan, no fewer facts do. A "no plan" or a timeout claims nothing.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 from ..defaults import FACTS_SECONDS
-from ..dsl.syntax import Atom
+from ..dsl.syntax import Atom, Not
 from ..engines import Outcome
 from ..missing_facts import added_facts, near_misses, with_fact_actions
 from ..peers import odd
-from ..static_check import instance_of
+from ..static_check import instance_of, shown
 from ..virtual import at_most_one
 from .calls import Caller
-from .run import Missing
+from .run import Missing, Run
 
 ONE = " [one static fact added]"
 NAMED = " [one unmet static fact added]"
 ODD = " [one static fact added, that peers have]"
 
 
-def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | None, str]:
-    """The static fact that gives the task a plan, if a call found one; and a note for the
-    report where the search ended without an answer. The candidates that match an unmet
+@dataclass(frozen=True)
+class Search:
+    """What the search found: the fact, if a call found one; a note for the report where
+    it ended without an answer; and, where every call ended in a proof of no plan and no
+    bound left candidates out, how many candidates were proved to give no plan (else 0)."""
+
+    missing: Missing | None = None
+    note: str = ""
+    ruled_out: int = 0
+    planner: str = ""  # the planner of the last call
+
+
+def with_missing(c: Caller, out: Run) -> Run:
+    """The run with the static fact whose addition gives a plan, where a call found one:
+    beyond the paper, once stage 0 proved no plan, after any verdict but a lack of action
+    that no static fact blocks, and not on a large task (SHARE_ATOMS). Where stage 3 found
+    the achievers of a subgoal blocked and the calls prove that no one candidate fact gives
+    a plan, the verdict becomes a lack of action (blocked_lack)."""
+    if out.verdict == "lack_of_action" and not out.findings:
+        return out  # no action has the effect: a static fact would not give it one
+    if c.large:
+        return out  # its translation alone takes longer than the calls' bound
+    left = c.total_left()
+    if left is not None and left <= 0:
+        return out  # the run's time is spent: no call would be made
+    c.progress("a missing static fact: which one, added, gives a plan")
+    found = missing_fact(c, tuple(a for f in out.findings for a in f.unmet))
+    notes = out.notes + ((found.note,) if found.note else ())
+    out = replace(out, ruled_out=found.ruled_out)
+    if found.missing is not None and out.verdict == "unexplained":
+        # the stages named no cause, but a validated plan shows one
+        said = f"the stages ended without a cause ({out.reason}); a missing static fact is one"
+        return replace(
+            out,
+            verdict="static_unmet",
+            stage=3,
+            why=None,
+            reason="",
+            confirmed=True,
+            missing=found.missing,
+            notes=notes + (said,),
+        )
+    if found.ruled_out and out.verdict == "static_unmet":
+        return blocked_lack(c, replace(out, notes=notes), found)
+    return replace(out, missing=found.missing, notes=notes)
+
+
+def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
+    """Stage 3 found every achiever of a literal of the last subgoal blocked by static
+    facts, and the fact calls proved that adding any one of the candidates gives no plan:
+    then no action that the task's facts allow makes that literal, and adding one fact is
+    no way to it either. It is reported as a lack of action, with the blocked achievers
+    (beyond the paper, whose Table 6 stops at the unmet static atoms; elevators without
+    `move-down-slow`: only `move-up-slow` puts a slow lift on n0, and no floor is below
+    n0). The literals are those of the subgoal whose every achiever is blocked, not those
+    one level down; where there are none, the run is as it was."""
+    assert c.task.problem is not None
+    last = out.goal_list[-1] if out.goal_list else c.task.problem.goal
+    blocked = {f.needed for f in out.findings if f.needed_by is None and not f.virtual}
+    lits: tuple[Atom | Not, ...] = tuple(g for g in last if shown(g) in blocked)
+    if not lits:
+        return out
+    said = (
+        f"no one of the {found.ruled_out} static facts that a grounding of an action lacks "
+        f"alone gives a plan (proved by {found.planner}): the static facts block every action "
+        "that has the effect, so no action makes it"
+    )
+    return replace(out, verdict="lack_of_action", no_action=lits, notes=out.notes + (said,))
+
+
+def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
+    """The static fact that gives the task a plan, if a call found one (see Search). The
+    candidates that match an unmet
     static atom the stages `named` are tried first: where one of them does it, it is the
     one reported (the paper's Case 3 names isCard(key14), and keyDoor(key12, door14) would
     do as well). Then those that put an object where its peers stand and it does not
@@ -35,7 +107,7 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | Non
     of another shape); the others only where those are proved not to."""
     found = near_misses(c.task)
     if not found.atoms:
-        return None, ""
+        return Search()
     cut = " (some actions' candidates left out: past a bound)" if found.cut else ""
     c.progress(
         f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks{cut}"
@@ -52,11 +124,12 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> tuple[Missing | Non
     assert one is not None  # the last tier holds every candidate
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
-        return Missing(fact, one.planner), ""
-    if one.status == "unsolvable":
-        return None, ""
+        return Search(Missing(fact, one.planner), planner=one.planner)
+    if one.status == "unsolvable":  # each call a proof, and together they tried them all
+        return Search(ruled_out=0 if found.cut else len(found.atoms), planner=one.planner)
     why = f" ({one.reason})" if one.reason else ""
-    return None, f"the search for a missing static fact ended {one.status}{why}: none is named"
+    note = f"the search for a missing static fact ended {one.status}{why}: none is named"
+    return Search(note=note, planner=one.planner)
 
 
 def _call(c: Caller, atoms: tuple[Atom, ...], tag: str) -> Outcome:

@@ -94,6 +94,9 @@ class Run:
     no_action: Goal = ()
     # Beyond the paper: a static fact whose addition gives the task a plan (facts.py)
     missing: Missing | None = None
+    # Beyond the paper: how many candidate static facts calls proved, each added alone, to
+    # give no plan (facts.py; 0: no such proof), so the repair search skips them
+    ruled_out: int = 0
 
     @property
     def limited(self) -> bool:

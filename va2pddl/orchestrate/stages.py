@@ -19,7 +19,7 @@ from ..static_check import Finding, check, without_achiever, without_types
 from ..virtual import ground_effect
 from .calls import Attempt, Caller
 from .checks import minimise, without_full
-from .facts import missing_fact
+from .facts import with_missing
 from .run import Goal, Run, Why, show_goal
 from .subset import Subset, goal_subset
 
@@ -258,41 +258,11 @@ def orchestrate(c: Caller, start: Found | None = None) -> Run:
                 again = replace(after_0, notes=after_0.notes + (said,))
                 return orchestrate(replace(c, blocked_last=False), again)
             if c.missing_fact and after_0 is not None and out.why is not Why.PLANNER_ERROR:
-                out = _with_missing(c, out)
+                out = with_missing(c, out)
             subset = found.subset.goal if found.subset is not None else None
             return replace(out, calls=tuple(c.calls), goal_subset=subset)
         found = out
     raise AssertionError("stage 3 always gives a verdict")
-
-
-def _with_missing(c: Caller, out: Run) -> Run:
-    """The run with the static fact whose addition gives a plan, where a call found one
-    (facts.py): beyond the paper, once stage 0 proved no plan, after any verdict but a
-    lack of action that no static fact blocks, and not on a large task (SHARE_ATOMS)."""
-    if out.verdict == "lack_of_action" and not out.findings:
-        return out  # no action has the effect: a static fact would not give it one
-    if c.large:
-        return out  # its translation alone takes longer than the calls' bound
-    left = c.total_left()
-    if left is not None and left <= 0:
-        return out  # the run's time is spent: no call would be made
-    c.progress("a missing static fact: which one, added, gives a plan")
-    missing, note = missing_fact(c, tuple(a for f in out.findings for a in f.unmet))
-    notes = out.notes + ((note,) if note else ())
-    if missing is not None and out.verdict == "unexplained":
-        # the stages named no cause, but a validated plan shows one
-        said = f"the stages ended without a cause ({out.reason}); a missing static fact is one"
-        return replace(
-            out,
-            verdict="static_unmet",
-            stage=3,
-            why=None,
-            reason="",
-            confirmed=True,
-            missing=missing,
-            notes=notes + (said,),
-        )
-    return replace(out, missing=missing, notes=notes)
 
 
 # -- helpers ---------------------------------------------------------------------------

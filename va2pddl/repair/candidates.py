@@ -35,6 +35,7 @@ from __future__ import annotations
 from itertools import combinations, islice, product
 
 from ..dsl.syntax import Atom, Const, Not, Var, atom_of
+from ..missing_facts import covered
 from ..model import FULL, SEMI, Task
 from ..orchestrate import Run
 from ..peers import missing_facts
@@ -107,7 +108,15 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     ]
     if len(task.problem.goal) > 1:  # dropping the only goal would leave nothing to reach
         rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
-    return main, [c for c in dict.fromkeys(rest) if c not in main]
+    rest = [c for c in dict.fromkeys(rest) if c not in main]
+    if run.ruled_out:  # calls proved that no one static fact gives a plan (facts.py)
+        futile = covered(task)
+        main, rest = ([c for c in x if not _one_fact_of(c, futile)] for x in (main, rest))
+    return main, rest
+
+
+def _one_fact_of(c: Candidate, preds: frozenset[str]) -> bool:
+    return len(c) == 1 and c[0].kind == ADD_FACT and atom_of(c[0].literal).pred in preds
 
 
 def _out_of_reach(run: Run, task: Task) -> list[Literal]:
