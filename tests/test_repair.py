@@ -184,6 +184,24 @@ def test_a_repair_whose_plan_is_empty_because_of_a_goal_fact_is_none():
     assert found.found and not any(c.literal in goal for r in found.found for c in r.changes)
 
 
+def test_a_change_that_makes_the_whole_goal_hold_is_not_tried():
+    # the roads task's goal is one atom: put at the start, it holds there, and no planner
+    # call is made for it (Case 2's robAt(room5) cost one before)
+    task = api.load(ROADS / "domain.pddl", ROADS / "problem_no_way.pddl")
+    (goal,) = task.problem.goal
+    asked = []
+
+    def none(problem, planner, timeout):
+        asked.append(problem)
+        return Outcome("unsolvable", planner.name)
+
+    run = Run("layout", 2, "test", ring=((goal,),), goal_list=((goal,),))
+    assert (Change("add_fact", "init", goal),) in candidates(run, task, _vset(task))
+    found = search(run, task, _vset(task), none, PLANNERS["fd-greedy"], Bounds(20, want=20))
+    assert describe((Change("add_fact", "init", goal),)) not in [c.goal for c in found.calls]
+    assert len(asked) == found.tried == len(found.calls)
+
+
 def test_an_effect_is_bound_only_to_parameters_that_can_carry_the_arguments():
     """A truck's missing `at` goes to drive's truck and place parameters, never to the
     package: the kinds come from the parameters' static atoms and requirements."""

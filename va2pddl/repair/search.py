@@ -141,7 +141,8 @@ def search(
             continue
         limit = min(left, bounds.call_seconds)
         repair, call = _verify(task, goal, cand, solver, planner, limit, progress)
-        calls.append(call)
+        if call is not None:
+            calls.append(call)
         if repair is not None:
             found.append(repair)
     if cut is None and skipped:
@@ -161,11 +162,17 @@ def _verify(
     planner: Planner,
     limit: float,
     progress,
-) -> tuple[Repair | None, Call]:
+) -> tuple[Repair | None, Call | None]:
+    """The repair, if the planner's plan shows one, and the call (None: none was made,
+    since the change makes the goal hold at the start: a plan of no steps, no repair)."""
     what = describe(cand)
     progress(f"  repair: {what}")
+    states = any(c.kind == "remove_goal" or _states(goal, c) for c in cand)
     try:
         fixed = apply(task, cand)
+        if states and _holds_at_start(fixed):
+            progress("  -> not tried: with it the goal holds at the start")
+            return None, None
         problem = to_up(fixed)
     except (Va2pddlError, UPException) as e:  # a change the PDDL cannot carry: no repair
         o = Outcome("error", planner.name, reason=str(e))
@@ -183,9 +190,19 @@ def _verify(
     )
     if o.status != "solved" or o.plan is None:
         return None, call
-    if not o.plan and any(c.kind == "remove_goal" or _states(goal, c) for c in cand):
+    if not o.plan and states:
         return None, call  # the goal holds at the start because of the change: no cause
     return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
+
+
+def _holds_at_start(task: Task) -> bool:
+    """Every goal literal holds in the initial state (a goal of other formulas: False)."""
+    assert task.problem is not None
+    init = set(task.problem.init)
+    return all(
+        g in init if isinstance(g, Atom) else isinstance(g, Not) and g.atom not in init
+        for g in task.problem.goal
+    )
 
 
 def _states(goal: set, c: Change) -> bool:
