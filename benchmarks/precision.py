@@ -32,36 +32,59 @@ from va2pddl.virtual import Target, allow_only
 PROVER = "lama+blind"
 
 
-def real(task: Task, cause: str, timeout: float) -> str:
-    """`real`, `not real`, or `open` (a variable, or a call without an answer)."""
+def _ground(task: Task, cause: str):
+    """(predicate, positive, objects) of a cause that names one ground literal of the task;
+    None for a variable, a conjunction, or a name the task does not have."""
     found = literals(cause)
     if len(found) != 1 or "?" in cause:
-        return "open"
+        return None
     ((name, positive, atom),) = found
     args = atom[len(name) + 1 : -1].split(",")
     preds = {p.name.lower(): p for p in task.domain.predicates}
     objects = {o.lower(): o for o in task.objects}
     if name not in preds or any(a not in objects for a in args if a):
-        return "open"
-    pred = preds[name]
-    ground = tuple(objects[a] for a in args if a)
+        return None
+    return preds[name], positive, tuple(objects[a] for a in args if a)
+
+
+def _fixed(task: Task, ground: list, timeout: float) -> str:
+    """The status of the task with each ground static cause added as a fact and the one
+    ground virtual action of each other cause allowed (every other virtual action off)."""
     assert task.problem is not None
-    if pred.static:
-        if not positive:
-            return "open"
-        init = (*task.problem.init, Atom(pred.name, tuple(Const(a) for a in ground)))
-        fixed = Task(task.domain, replace(task.problem, init=init))
-        status = api.plan(fixed, PROVER, timeout).outcome.status
-    else:
-        vset = api.virtual(task)
-        target = Target(pred.name, positive)
-        v = next((a for a in vset.all if a.target == target), None)
-        if v is None:
-            return "open"
-        fixed, kept = allow_only(task, vset.all, frozenset({(v.name, ground)}))
-        problem = to_up(fixed, task.domain.actions + kept)
-        status = solve(problem, PLANNERS[PROVER], timeout).status
+    facts = [Atom(p.name, tuple(Const(a) for a in g)) for p, _, g in ground if p.static]
+    fixed = Task(task.domain, replace(task.problem, init=(*task.problem.init, *facts)))
+    if all(p.static for p, _, _ in ground):
+        return api.plan(fixed, PROVER, timeout).outcome.status
+    vset = api.virtual(task)
+    allowed = set()
+    for p, positive, g in ground:
+        if not p.static:
+            v = next((a for a in vset.all if a.target == Target(p.name, positive)), None)
+            if v is None:
+                return "open"
+            allowed.add((v.name, g))
+    fixed, kept = allow_only(fixed, vset.all, frozenset(allowed))
+    return solve(to_up(fixed, task.domain.actions + kept), PLANNERS[PROVER], timeout).status
+
+
+def real(task: Task, cause: str, timeout: float) -> str:
+    """`real`, `not real`, or `open` (a variable, or a call without an answer)."""
+    ground = _ground(task, cause)
+    if ground is None or (ground[0].static and not ground[1]):
+        return "open"
+    status = _fixed(task, [ground], timeout)
     return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
+
+
+def together(task: Task, causes: list[str], timeout: float) -> str:
+    """Whether the run's ground causes, all fixed at once, let the task be planned:
+    `enough`, `not enough`, or `open` (no ground cause, or a call without an answer)."""
+    found = [_ground(task, c) for c in causes]
+    ground = [g for g in found if g is not None and not (g[0].static and not g[1])]
+    if not ground:
+        return "open"
+    status = _fixed(task, ground, timeout)
+    return {"solved": "enough", "unsolvable": "not enough"}.get(status, "open")
 
 
 def main() -> int:

@@ -255,6 +255,19 @@ def test_static_facts_proved_to_give_no_plan_alone_are_not_tried_again():
     assert after == [c for c in before if c not in one_road]
 
 
+def test_a_lack_with_blocked_achievers_first_tries_an_action_that_makes_the_block():
+    # stage 3's lack of action with its achievers blocked (orchestrate/facts.blocked_lack):
+    # an action that makes the blocking static atom lets drive reach market (grid without
+    # move: one that makes at-robot), and comes before one that makes at(van1, market)
+    task, static = _no_road_into_market()
+    lack = replace(static, verdict="lack_of_action", no_action=(_atom("at", "van1", "market"),))
+    _, fallbacks = tiers(lack, task, _vset(task))
+    made = [c[0].literal for c in fallbacks if c[0].kind == "add_action" and not c[0].undoes]
+    kinds = [c[0].kind for c in fallbacks]
+    assert made[0].pred == "road" and made[-1].pred == "at"
+    assert kinds.index("add_action") < kinds.index("add_effect")
+
+
 def test_a_literal_out_of_reach_is_first_answered_by_an_action_from_elsewhere():
     # stage 3 found at(van1, market) out of reach, its achievers blocked on static facts:
     # an action that reaches it another way may be what is missing (elevators without

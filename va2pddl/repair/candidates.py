@@ -24,8 +24,11 @@ unmet, an action that undoes one making the opposite of a literal out of reach (
 subgoal, and its achievers' needs); for each predicate that a layout or the literals out
 of reach need true, the deleted atom that an unbalanced action leaves unpaired, put back
 with another of its terms (schema.unbalanced); an unmet static fact as an effect; an action whose
-only effect is a missing literal (the virtual action made a normal one); a goal atom of
-the goal subset dropped.
+only effect is a missing literal (the virtual action made a normal one; where a lack of
+action has blocked achievers, one that makes a blocking static atom comes first, before
+the facts as effects); a goal atom of the goal subset dropped. Where calls proved that no
+one static fact gives a plan (Run.ruled_out), no single static fact of a predicate that
+the proof covers is a candidate (missing_facts.covered).
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
 an action whose step in the plan already binds the atom's arguments first.
 """
@@ -100,12 +103,17 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     # a lack of action has them among its main candidates already, bound to its atoms
     made_true = [atom_of(x).pred for x in [*layout, *reach] if isinstance(x, Atom)]
     rest += [(c,) for p in dict.fromkeys(made_true) for c in unbalanced(task, p)]
-    rest += _static_effects(task, steps, statics)
-    singles = [cand[0].literal for cand in statics if len(cand) == 1]
+    # the static atoms that block the achievers, as effects and as new actions' effects.
+    # Where a lack of action has blocked achievers, an action that makes such an atom
+    # lets the actions with the effect do it (grid without move: `at-robot` is static):
+    # its new actions come first, and one whose only effect is the lacking literal last
+    blocked = statics or instead
+    singles = [cand[0].literal for cand in blocked if len(cand) == 1]
     made = {(atom_of(x).pred, isinstance(x, Atom)) for x in [*lacking, *singles]}
-    rest += [
-        (c,) for lit in dict.fromkeys([*lacking, *singles]) for c in new_action(task, lit, made)
-    ]
+    first, last = (singles, lacking) if instead else ([], [*lacking, *singles])
+    rest += [(c,) for lit in dict.fromkeys(first) for c in new_action(task, lit, made)]
+    rest += _static_effects(task, steps, blocked)
+    rest += [(c,) for lit in dict.fromkeys(last) for c in new_action(task, lit, made)]
     if len(task.problem.goal) > 1:  # dropping the only goal would leave nothing to reach
         rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
     rest = [c for c in dict.fromkeys(rest) if c not in main]
