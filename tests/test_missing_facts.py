@@ -279,6 +279,11 @@ def test_a_need_one_level_down_is_not_made_a_lack_of_action():
     c, _ = roads_caller([NO, NO])
     out = facts.with_missing(c, _blocked(deeper))
     assert out.verdict == "static_unmet" and out.ruled_out == 6
+    # what the calls proved is said all the same
+    assert out.notes == (
+        "no one of the 6 static facts that a grounding of an action lacks "
+        "alone gives a plan (proved by fd-greedy)",
+    )
 
 
 def test_the_check_runs_after_a_verdict_only_once_stage_0_proved_no_plan():

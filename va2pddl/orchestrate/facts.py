@@ -70,8 +70,20 @@ def with_missing(c: Caller, out: Run) -> Run:
             notes=notes + (said,),
         )
     if found.ruled_out and out.verdict == "static_unmet":
-        return blocked_lack(c, replace(out, notes=notes), found)
+        lack = blocked_lack(c, replace(out, notes=notes), found)
+        if lack.verdict == "lack_of_action":
+            return lack
+    if found.ruled_out:
+        notes += (proof(found),)
     return replace(out, missing=found.missing, notes=notes)
+
+
+def proof(found: Search) -> str:
+    """What the calls proved, where each ended in a proof for every candidate."""
+    return (
+        f"no one of the {found.ruled_out} static facts that a grounding of an action lacks "
+        f"alone gives a plan (proved by {found.planner})"
+    )
 
 
 def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
@@ -90,9 +102,8 @@ def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
     if not lits:
         return out
     said = (
-        f"no one of the {found.ruled_out} static facts that a grounding of an action lacks "
-        f"alone gives a plan (proved by {found.planner}): the static facts block every action "
-        "that has the effect, so no action makes it"
+        f"{proof(found)}: the static facts block every action that has the effect, so no "
+        "action makes it"
     )
     return replace(out, verdict="lack_of_action", no_action=lits, notes=out.notes + (said,))
 
