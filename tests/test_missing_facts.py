@@ -15,6 +15,7 @@ from va2pddl.cli import app
 from va2pddl.dsl.syntax import Atom, Const, Var
 from va2pddl.engines import PLANNERS, Outcome
 from va2pddl.errors import Va2pddlError
+from va2pddl.explain import explanation
 from va2pddl.missing_facts import (
     FACT_PREFIX,
     HAS_PREFIX,
@@ -273,11 +274,26 @@ def test_without_a_proof_for_every_candidate_the_static_verdict_stays():
     assert out.verdict == "static_unmet" and out.no_action == () and out.ruled_out == 0
 
 
-def test_a_need_one_level_down_is_not_made_a_lack_of_action():
-    # the finding is of an achiever's precondition, not of the last subgoal itself
-    deeper = replace(INTO_MARKET, needed_by="unload(crate1,van1,market)")
+#: a finding of an achiever's precondition: unload needs the van at market, and no drive
+#: gets it there
+DEEPER = replace(INTO_MARKET, needed_by="unload(crate1,van1,market)")
+
+
+def test_a_one_literal_subgoal_blocked_one_level_down_is_a_lack_of_action():
     c, _ = roads_caller([NO, NO])
-    out = facts.with_missing(c, _blocked(deeper))
+    run = replace(_blocked(DEEPER), goal_list=((atom("at(crate1,market)"),),))
+    out = facts.with_missing(c, run)
+    assert out.verdict == "lack_of_action" and out.no_action == (atom("at(crate1,market)"),)
+    e = explanation(out, c.task, c.virtual)
+    assert "no action makes at(crate1, market) true (the goal needs it)" in e.text
+    assert "the actions that have such an effect need what static facts block:" in e.text
+
+
+def test_a_need_one_level_down_of_two_literals_is_not_made_a_lack_of_action():
+    # the last subgoal has two literals: which one the blocked need is for is not known
+    c, _ = roads_caller([NO, NO])
+    two = (atom("at(crate1,market)"), atom("at(van1,farm)"))
+    out = facts.with_missing(c, replace(_blocked(DEEPER), goal_list=(two,)))
     assert out.verdict == "static_unmet" and out.ruled_out == 6
     # what the calls proved is said all the same
     assert out.notes == (

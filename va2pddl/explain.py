@@ -268,7 +268,8 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
         need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
         lines += [_no_action(lit, f"{need} needs it") for lit in run.no_action]
         if run.findings and not full:  # its actions blocked (orchestrate/facts.blocked_lack)
-            lines.append("the actions that have such an effect are blocked by static facts:")
+            how = "need what static facts block" if _deeper(run) else "are blocked by static facts"
+            lines.append(f"the actions that have such an effect {how}:")
             lines += [f"  {line}" for line in _static(run)]
     if run.verdict in ("layout", "lack_of_action_and_layout"):
         lines += _layout(run)
@@ -293,6 +294,11 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
     if run.unknown:
         lines.append("the static check did not finish for: " + ", ".join(map(spaced, run.unknown)))
     return lines
+
+
+def _deeper(run: Run) -> bool:
+    """Stage 3 blocked the last subgoal's achievers one level down only."""
+    return all(f.needed_by is not None for f in run.findings if not f.virtual)
 
 
 def _missing(m: Missing | None) -> list[str]:

@@ -93,17 +93,23 @@ def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
     no way to it either. It is reported as a lack of action, with the blocked achievers
     (beyond the paper, whose Table 6 stops at the unmet static atoms; elevators without
     `move-down-slow`: only `move-up-slow` puts a slow lift on n0, and no floor is below
-    n0). The literals are those of the subgoal whose every achiever is blocked, not those
-    one level down; where there are none, the run is as it was."""
+    n0). The literals are those of the last subgoal: each whose achievers are blocked
+    themselves, or, where the subgoal is one literal, it when its achievers need what
+    static facts block one level down (a precondition that holds nowhere and that no
+    action can make: elevators p03's slow lift must come down to n4 from above, and its
+    only way up starts below n4, where it does not serve). Where there are none, the run
+    is as it was."""
     assert c.task.problem is not None
     last = out.goal_list[-1] if out.goal_list else c.task.problem.goal
     blocked = {f.needed for f in out.findings if f.needed_by is None and not f.virtual}
     lits: tuple[Atom | Not, ...] = tuple(g for g in last if shown(g) in blocked)
+    if not lits and len(last) == 1 and any(f.needed_by for f in out.findings):
+        lits = last  # stage 3 names only what blocks this one literal's ways
     if not lits:
         return out
     said = (
-        f"{proof(found)}: the static facts block every action that has the effect, so no "
-        "action makes it"
+        f"{proof(found)}: the static facts block every action that has the effect, or what "
+        "it needs, so no action makes it"
     )
     return replace(out, verdict="lack_of_action", no_action=lits, notes=out.notes + (said,))
 
