@@ -3,9 +3,12 @@
 
 The candidates are missing_facts.near_misses: static atoms that are the only static
 precondition some grounding of an action lacks. A call lets a plan add one of them
-(`virtual.at_most_one`). Only its plan claims anything: it is validated, and without its
-fact step it is a plan of the task with that fact added; since stage 0 proved that the
-task has no plan, no fewer facts do. A "no plan" or a timeout claims nothing.
+(`virtual.at_most_one`). Its plan is validated, and without its fact step it is a plan of
+the task with that fact added; since stage 0 proved that the task has no plan, no fewer
+facts do. A timeout claims nothing, and nor does one call's "no plan" alone. Where every
+call ends in a proof of no plan and no bound left candidates out, no one candidate gives
+a plan: the report says so, a static verdict may become a lack of action (blocked_lack),
+and the repair search skips those facts.
 """
 
 from __future__ import annotations
