@@ -19,9 +19,11 @@ SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
 ELEVATORS = SHARED / "solvable" / "elevators-opt08-strips" / "p03"
 
 needs_symk = pytest.mark.skipif(not installed(PLANNERS["greedy+symk"]), reason="needs up-symk")
+needs_shared = pytest.mark.skipif(not ELEVATORS.is_dir(), reason="needs ../shared/benchmarks")
 
 
 @needs_symk
+@needs_shared
 def test_the_fast_mode_races_symk_beside_fd_greedy_where_it_is_installed():
     task = api.load(*(ELEVATORS / f for f in ("domain.pddl", "problem.pddl")))
     vset = api.virtual(task)
@@ -39,7 +41,7 @@ def test_the_portfolio_searches_a_shared_translation_with_fd_greedy_alone():
 
 
 @needs_symk
-@pytest.mark.skipif(not ELEVATORS.is_dir(), reason="needs ../shared/benchmarks")
+@needs_shared
 def test_symk_proves_the_re_checks_where_fd_greedy_searches_for_long(tmp_path):
     """Elevators p03 without move-down-slow: fd-greedy's first stage-2 plan has virtual
     steps whose `minimise` re-checks have no plan; fd-greedy took 45.6 and 27.0 s to prove
