@@ -345,6 +345,11 @@ def test_a_part_that_must_ride_against_its_belt_lacks_an_action():
     assert "the actions that have such an effect are blocked by static facts:" in e.text
     assert any(n.startswith("no one of the 36 static facts") for n in report["notes"])
     assert e.confirmed and report["missing_fact"] is None
+    # stage 0's proof was the relaxed model's, and with the full virtual actions it still
+    # does not reach the goal: that is stage 1's proof, and no planner searched for it
+    stage_1 = [(x.purpose, x.planner, x.status) for x in e.calls if x.stage == 1]
+    assert stage_1 == [("stage", "relaxed-reachability", "unsolvable")]
+    assert [x["planner"] for x in report["calls"] if x["stage"] == 1] == ["relaxed-reachability"]
     # no single belt is tried again as a repair; the best one carries a part back
     tried = [x for x in e.calls if x.purpose == "repair"]
     assert tried and not any("belt(" in x.goal for x in tried)
@@ -356,6 +361,7 @@ def test_in_the_paper_s_mode_the_blocked_belt_stays_a_static_precondition():
     task = api.load(BELTS / "domain.pddl", BELTS / "problem_upstream.pddl")
     e = api.explain(task, mode="naive", timeout=120, repair=NO_REPAIR)
     assert (e.status, e.stage) == ("static_unmet", 3) and e.no_action == ()
+    assert [x.planner for x in e.calls if x.stage == 1] == ["fast-downward-opt"]
 
 
 def test_case_3_s_missing_fact_is_the_one_stage_3_names():

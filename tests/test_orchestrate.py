@@ -358,7 +358,7 @@ def test_conditional_effect_and_disjunctive_requirement_yield_a_lack_of_action(p
 def _reaching(monkeypatch, atoms: frozenset[Atom], goal: bool = True) -> None:
     """reach.py answers with these atoms (and whether the goal is reached), unasked."""
     found = Relaxed(atoms, goal)
-    monkeypatch.setattr(orch.calls, "relaxed_model", lambda task, limit: (found, 0.1))
+    monkeypatch.setattr(orch.calls, "relaxed_model", lambda task, limit, actions=None: (found, 0.1))
 
 
 def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypatch):
@@ -502,6 +502,37 @@ def test_a_goal_the_relaxed_model_does_not_reach_is_stage_0_s_proof(monkeypatch)
         (0, "stage", "relaxed-reachability", "unsolvable"),
     ]
     assert all(x.stage == 2 for x in r.calls[2:]) and r.verdict == "layout"
+
+
+@pytest.mark.parametrize("with_full", [False, True])
+def test_stage_1_s_goal_that_the_relaxed_model_does_not_reach_with_the_full_actions_is_its_proof(
+    monkeypatch, with_full
+):
+    """Where stage 0's "no plan" was the relaxed model's, the model is asked again with the
+    full virtual actions added: if it still does not reach the goal, stage 1 has no plan
+    and no planner is called for it; if it does, stage 1's planner is called as before."""
+    asked = []
+
+    def model(task, limit, actions=None):
+        asked.append(actions)
+        reached = actions is not None and with_full
+        return Relaxed(frozenset([atom("robAt(room1)")]), reached), 0.1
+
+    monkeypatch.setattr(orch.calls, "relaxed_model", model)
+    semi = plan("semi_e_handStatus(hand1, full)", *CASE1)
+    answers = [plan(*CASE1)] if with_full else [semi, *[NO] * 4]  # re-checks, minimising
+    c, fake = caller("rooms-case1", answers, planner="fd-greedy")
+    c.first, c.prune = PLANNERS["lama+blind"], True
+    r = orch.orchestrate(c)
+    stage_1 = [(x.purpose, x.planner, x.status) for x in r.calls if x.stage == 1]
+    if with_full:
+        assert stage_1 == [("stage", "fd-greedy", "solved")] and r.verdict == "lack_of_action"
+    else:
+        assert stage_1 == [("stage", "relaxed-reachability", "unsolvable")]
+        assert (r.stage, r.verdict) == (2, "lack_of_action_and_layout")
+    assert not fake.answers
+    kinds = [a.kind for a in asked[1]]
+    assert asked[0] is None and "full" in kinds and "semi" not in kinds
 
 
 def test_a_goal_subset_with_an_atom_the_relaxed_model_does_not_reach_needs_no_planner(

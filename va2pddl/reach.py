@@ -30,7 +30,7 @@ from unified_planning.io import PDDLWriter
 
 from .dsl.syntax import Atom, Const
 from .engines.sas import run
-from .model import Task
+from .model import Action, Task
 from .pddl.build import to_up
 
 
@@ -42,11 +42,14 @@ class Relaxed:
     goal_reachable: bool  # the task's goal; False is a proof that no plan exists
 
 
-def relaxed_model(task: Task, timeout: float | None = None) -> tuple[Relaxed | None, float]:
-    """The relaxed model of the task (None if it was not computed within `timeout`, or
-    failed: then nothing is pruned), and the seconds it took."""
+def relaxed_model(
+    task: Task, timeout: float | None = None, actions: tuple[Action, ...] | None = None
+) -> tuple[Relaxed | None, float]:
+    """The relaxed model of the task with `actions` (default: its domain's normal actions);
+    None if it was not computed within `timeout`, or failed (then nothing is pruned), and
+    the seconds it took."""
     assert task.problem is not None
-    writer = PDDLWriter(to_up(task, task.domain.actions, name="reach"))
+    writer = PDDLWriter(to_up(task, actions or task.domain.actions, name="reach"))
     with tempfile.TemporaryDirectory(prefix="va2pddl-reach-") as tmp:
         d, pr, out = (Path(tmp) / n for n in ("domain.pddl", "problem.pddl", "output"))
         d.write_text(writer.get_domain())

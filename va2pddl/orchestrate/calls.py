@@ -43,6 +43,7 @@ REACHABILITY = "(relaxed reachability)"
 TRANSLATION = "(shared translation)"
 #: the planner recorded for stage 0's answer from the relaxed model (no planner call)
 RELAXATION = "relaxed-reachability"
+RELAXED_WHY = "the goal is not reached even with every delete ignored (relaxed reachability)"
 
 
 @dataclass(frozen=True)
@@ -394,10 +395,32 @@ class Caller:
             init = set(p.init)
             if all(isinstance(g, Not) or g in found.atoms or g in init for g in goal):
                 return None
-        why = "the goal is not reached even with every delete ignored (relaxed reachability)"
+        why = RELAXED_WHY
         o = Outcome("unsolvable", RELAXATION, reason=why)
         self.calls.append(Call(0, show_goal(goal), o.status, 0.0, 0.0, RELAXATION, purpose))
         self.progress(f"  planning for {show_goal(goal)}: no plan, {why}")
+        return o
+
+    def relaxed_stage_proof(self, stage: int, kinds: tuple[str, ...], goal: Goal) -> Outcome | None:
+        """Where stage 0's "no plan" was the relaxed model's (`relaxed_proof` for the task's
+        goal), the same check with the virtual actions of `kinds` added: a stage whose goal
+        the delete relaxation does not reach has no plan either, and no search need prove
+        it (barman without a `clean` fact: stage 1's search ran past 180 s). None where the
+        model reaches the goal or was not computed; recorded as a call of its own."""
+        first = next((c for c in self.calls if c.stage == 0 and c.purpose == "stage"), None)
+        if first is None or first.planner != RELAXATION:
+            return None
+        task, actions = self._task_for(kinds, goal, self.task, self.virtual.all, False)
+        start = time.perf_counter()
+        found, inside = relaxed_model(task, self._remaining(), actions)
+        if found is None or found.goal_reachable:
+            return None
+        seconds = round(time.perf_counter() - start, 3)
+        why = RELAXED_WHY
+        o = Outcome("unsolvable", RELAXATION, seconds=seconds, reason=why)
+        shown = show_goal(goal)
+        self.calls.append(Call(stage, shown, o.status, seconds, round(inside, 3), RELAXATION))
+        self.progress(f"  planning for {shown}: no plan, {why} ({len(actions)} action schemas)")
         return o
 
     def _reach(self, stage: int) -> frozenset[Atom] | None:

@@ -82,7 +82,7 @@ def full(c: Caller, found: Found) -> Run | Found:
     """Stage 1: one call for G with the full virtual actions added; a plan is a lack of
     action, its virtual steps reduced where the planner does not minimise cost."""
     goal = _goal(c, found)
-    o = c.attempt(1, (FULL,), goal, disable_goal=False).outcome
+    o = c.relaxed_stage_proof(1, (FULL,), goal) or c.attempt(1, (FULL,), goal, False).outcome
     if o.status == "unsolvable":
         return found
     if o.status != "solved":
