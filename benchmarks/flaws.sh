@@ -4,7 +4,8 @@
 # task and flaw type, each proved unsolvable by lama+blind within 30 s), the default
 # configuration on every variant (60 s a run, one run at a time: stage 0 and, where
 # up-symk is installed, the stages after it run two planner processes), how many of the
-# causes each report lists are real, and whether each report's causes together are enough.
+# causes each report lists are real, whether each report's causes together are enough (and
+# which of them are needed), and where the relaxed model decides stage 1.
 # The variants are made from others' files, so they stay in a temporary folder; only the
 # figures are kept.
 # About 35 minutes on 2 cores.
@@ -17,7 +18,8 @@ va2pddl flaws "$shared/solvable" -o "$tmp/set" --seed 0 --per-task 1 --tries 6 -
 va2pddl bench "$tmp/set" --planners default --timeout 60 --jobs 1 --out "$tmp/bench"
 python3 benchmarks/precision.py "$tmp/bench" --timeout 30
 python3 benchmarks/together.py "$tmp/bench" --timeout 30
-mkdir -p "$out"
+mkdir -p "$out/relaxed_stage1"
+python3 benchmarks/relaxed_stage1.py "$tmp/set" --out "$out/relaxed_stage1/tasks.json"
 cp "$tmp/set/flaws.json" "$out/"
 for f in results.json results.csv precision.json together.json time_vs_size.png accuracy.png; do
     cp "$tmp/bench/$f" "$out/"

@@ -87,6 +87,21 @@ def together(task: Task, causes: list[str], timeout: float) -> str:
     return {"solved": "enough", "unsolvable": "not enough"}.get(status, "open")
 
 
+def needed(task: Task, causes: list[str], timeout: float) -> dict[str, str]:
+    """For a run whose ground causes together are enough: each ground cause is `needed`
+    when the others, fixed without it, are not enough (a proof says so), `spare` when they
+    are, and `open` when the call ends without an answer. A lone cause is needed: the
+    variant has no plan unfixed."""
+    found = {c: _ground(task, c) for c in causes}
+    ground = {c: g for c, g in found.items() if g is not None and not (g[0].static and not g[1])}
+    out = {}
+    for c in ground:
+        rest = [g for d, g in ground.items() if d != c]
+        status = _fixed(task, rest, timeout) if rest else "unsolvable"
+        out[c] = {"unsolvable": "needed", "solved": "spare"}.get(status, "open")
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path, help="the folder of a bench run on flawed tasks")

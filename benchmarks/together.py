@@ -9,8 +9,11 @@ none of them enough alone. Here each run's ground causes are fixed at once (its 
 atoms added to the initial state, the one ground virtual action of each other literal
 allowed and every other virtual action off), and the run counts as `enough` when the
 task then has a plan, `not enough` when a proof says it has none, and `open` when it
-lists no ground cause or the call ends without an answer. Writes OUT/together.json and
-prints the figures per flaw type.
+lists no ground cause or the call ends without an answer. In an `enough` run, each ground
+cause is then `needed` when the others without it are not enough (a proof), else `spare`
+(precision.needed). Beside OUT/precision.json, a cause is *right* when it is real alone or
+needed in an enough run, and the share of right causes among the decided ones is given as
+well. Writes OUT/together.json and prints the figures per flaw type.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from precision import together
+from precision import needed, together
 
 from va2pddl import api
 
@@ -40,18 +43,48 @@ def main() -> int:
             continue
         t = suite[row["task"]]
         task = api.load(t["domain"], t["problem"])
-        verdict = together(task, row["causes"][: args.max_causes], args.timeout)
-        runs[f"{row['task']} {row['config']}"] = {"flaw": row["flaw"], "together": verdict}
-        print(row["task"], verdict, flush=True)
+        causes = row["causes"][: args.max_causes]
+        verdict = together(task, causes, args.timeout)
+        each = needed(task, causes, args.timeout) if verdict == "enough" else {}
+        key = f"{row['task']} {row['config']}"
+        runs[key] = {"flaw": row["flaw"], "together": verdict, "causes": each}
+        print(row["task"], verdict, each, flush=True)
+    alone = _alone(args.out / "precision.json")
     flaws = [*dict.fromkeys(v["flaw"] for v in runs.values()), "all"]
-    summary = {
-        f: dict(Counter(v["together"] for v in runs.values() if f in ("all", v["flaw"])))
-        for f in flaws
-    }
+    summary = {}
+    for f in flaws:
+        mine = {k: v for k, v in runs.items() if f in ("all", v["flaw"])}
+        summary[f] = dict(Counter(v["together"] for v in mine.values()))
+        summary[f]["causes"] = dict(Counter(x for v in mine.values() for x in v["causes"].values()))
+        if alone is not None:
+            summary[f]["right"] = _right({k: alone.get(k, {}) for k in mine}, mine)
     out = {"command": vars(args) | {"out": args.out.name}, "summary": summary, "runs": runs}
     (args.out / "together.json").write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
     print(json.dumps(summary, indent=1))
     return 0
+
+
+def _alone(path: Path) -> dict[str, dict[str, str]] | None:
+    """precision.json's verdict on each cause alone, per run; None where it is missing."""
+    if not path.exists():
+        return None
+    return {k: v["causes"] for k, v in json.loads(path.read_text("utf-8"))["runs"].items()}
+
+
+def _right(alone: dict[str, dict[str, str]], runs: dict[str, dict]) -> dict:
+    """The causes real alone or needed in an enough run, among those decided (neither
+    verdict open)."""
+    right = decided = 0
+    for key, verdicts in alone.items():
+        each = runs[key]["causes"]
+        for cause, v in verdicts.items():
+            x = "right" if v == "real" or each.get(cause) == "needed" else v
+            if x == "open" and each.get(cause, "open") == "open":
+                continue
+            decided += 1
+            right += x == "right"
+    share = round(right / decided, 3) if decided else None
+    return {"right": right, "decided": decided, "share": share}
 
 
 if __name__ == "__main__":
