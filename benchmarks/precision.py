@@ -76,11 +76,17 @@ def real(task: Task, cause: str, timeout: float) -> str:
     return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
 
 
+def _fixable(task: Task, causes: list[str]) -> dict:
+    """The causes that name one ground literal a fix can make so (a negated static atom
+    cannot be added), each with its `_ground` answer."""
+    found = {c: _ground(task, c) for c in causes}
+    return {c: g for c, g in found.items() if g is not None and not (g[0].static and not g[1])}
+
+
 def together(task: Task, causes: list[str], timeout: float) -> str:
     """Whether the run's ground causes, all fixed at once, let the task be planned:
     `enough`, `not enough`, or `open` (no ground cause, or a call without an answer)."""
-    found = [_ground(task, c) for c in causes]
-    ground = [g for g in found if g is not None and not (g[0].static and not g[1])]
+    ground = list(_fixable(task, causes).values())
     if not ground:
         return "open"
     status = _fixed(task, ground, timeout)
@@ -92,8 +98,7 @@ def needed(task: Task, causes: list[str], timeout: float) -> dict[str, str]:
     when the others, fixed without it, are not enough (a proof says so), `spare` when they
     are, and `open` when the call ends without an answer. A lone cause is needed: the
     variant has no plan unfixed."""
-    found = {c: _ground(task, c) for c in causes}
-    ground = {c: g for c, g in found.items() if g is not None and not (g[0].static and not g[1])}
+    ground = _fixable(task, causes)
     out = {}
     for c in ground:
         rest = [g for d, g in ground.items() if d != c]

@@ -395,20 +395,15 @@ class Caller:
             init = set(p.init)
             if all(isinstance(g, Not) or g in found.atoms or g in init for g in goal):
                 return None
-        why = RELAXED_WHY
-        o = Outcome("unsolvable", RELAXATION, reason=why)
-        self.calls.append(Call(0, show_goal(goal), o.status, 0.0, 0.0, RELAXATION, purpose))
-        self.progress(f"  planning for {show_goal(goal)}: no plan, {why}")
-        return o
+        return self._relaxed_no_plan(0, goal, purpose=purpose)
 
     def relaxed_stage_proof(self, stage: int, kinds: tuple[str, ...], goal: Goal) -> Outcome | None:
-        """Where stage 0's "no plan" was the relaxed model's (`relaxed_proof` for the task's
-        goal), the same check with the virtual actions of `kinds` added: a stage whose goal
-        the delete relaxation does not reach has no plan either, and no search need prove
-        it (barman without a `clean` fact: stage 1's search ran past 180 s). None where the
-        model reaches the goal or was not computed; recorded as a call of its own."""
-        first = next((c for c in self.calls if c.stage == 0 and c.purpose == "stage"), None)
-        if first is None or first.planner != RELAXATION:
+        """Where the relaxed model computed before stage 0 did not reach the task's goal
+        (stage 0's proof, `relaxed_proof`), the same check with the virtual actions of
+        `kinds` added: a stage whose goal the delete relaxation does not reach has no plan
+        either, and no search need prove it. None where the model reaches the goal or was
+        not computed; recorded as a call of its own."""
+        if self._relaxed is None or self._relaxed.goal_reachable:
             return None
         task, actions = self._task_for(kinds, goal, self.task, self.virtual.all, False)
         start = time.perf_counter()
@@ -416,11 +411,19 @@ class Caller:
         if found is None or found.goal_reachable:
             return None
         seconds = round(time.perf_counter() - start, 3)
-        why = RELAXED_WHY
-        o = Outcome("unsolvable", RELAXATION, seconds=seconds, reason=why)
+        said = f" ({len(actions)} action schemas)"
+        return self._relaxed_no_plan(stage, goal, seconds, inside, said)
+
+    def _relaxed_no_plan(
+        self, stage: int, goal: Goal, seconds=0.0, inside=0.0, said="", purpose="stage"
+    ) -> Outcome:
+        """The relaxed model's proof that `goal` has no plan, recorded as a call."""
+        o = Outcome("unsolvable", RELAXATION, seconds=seconds, reason=RELAXED_WHY)
         shown = show_goal(goal)
-        self.calls.append(Call(stage, shown, o.status, seconds, round(inside, 3), RELAXATION))
-        self.progress(f"  planning for {shown}: no plan, {why} ({len(actions)} action schemas)")
+        self.calls.append(
+            Call(stage, shown, o.status, seconds, round(inside, 3), RELAXATION, purpose)
+        )
+        self.progress(f"  planning for {shown}: no plan, {RELAXED_WHY}{said}")
         return o
 
     def _reach(self, stage: int) -> frozenset[Atom] | None:
