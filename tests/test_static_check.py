@@ -115,3 +115,74 @@ def test_the_static_finding_is_the_same_whatever_pythons_hash_seed():
         line = next(ln for ln in r.stdout.splitlines() if "is needed for" in ln)
         said.add(line)
     assert len(said) == 1
+
+
+JUMP = """
+static { item(I). spot(S). link(A, B). free(S). }
+dynamic { inside(I) : item(I). }
+action {
+  name: jump(I, A, B).
+  precondition: item(I) & spot(A) & link(A, B) & free(B).
+  effect: inside(I).
+}
+init { item(a). spot(s1). spot(s2). spot(s3). link(s1, s2). free(s3). }
+goal { inside(a). }
+"""
+
+
+def test_atoms_that_each_hold_but_not_at_once_are_named_alone(tmp_path):
+    """Each static atom of jump(a, ?A, ?B) has a fact (a link, a free spot), but no link
+    ends at a free spot: the cause is link(?A, ?B) with free(?B), not also item(a), which
+    holds, nor spot(?A), which any spot meets (a sokoban corner listed all nine of push's
+    atoms, player(player-01) among them, as "do not hold")."""
+    path = tmp_path / "task.va"
+    path.write_text(JUMP)
+    task = api.load(path)
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.unmet] == ["link(?A,?B)", "free(?B)"]
+    assert finding.together
+    e = api.explain(task)  # no ground jump exists: a lack of action, blocked by the two
+    assert e.status == "lack_of_action", e.text
+    assert "because link(?A, ?B) and free(?B) cannot hold at once" in e.text
+    # with a link to the free spot the two hold at once, and jump gets in
+    path.write_text(JUMP.replace("free(s3).", "free(s3). link(s2, s3)."))
+    assert not check(api.load(path), task.domain.actions, task.problem.goal).findings
+
+
+def test_an_atom_that_no_fact_matches_is_named_without_the_others(tmp_path):
+    """With no link at all, link(?A, ?B) alone is the cause: it does not hold."""
+    path = tmp_path / "task.va"
+    path.write_text(JUMP.replace("link(s1, s2). ", ""))
+    task = api.load(path)
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.unmet] == ["link(?A,?B)"]
+    assert not finding.together
+    assert "because link(?A, ?B) does not hold" in api.explain(task).text
+
+
+BLOCKED_DOMAIN = """(define (domain hop)
+  (:requirements :negative-preconditions)
+  (:predicates (link ?a ?b) (road ?a ?b) (blocked ?b) (at ?b))
+  (:action hop
+    :parameters (?a ?b)
+    :precondition (and (at ?a) (link ?a ?b) (road ?a ?b) (not (blocked ?b)))
+    :effect (and (at ?b) (not (at ?a)))))
+"""
+
+BLOCKED_PROBLEM = """(define (problem p) (:domain hop)
+  (:objects s1 s2)
+  (:init (at s1) (link s1 s2) (road s1 s2) (blocked s2))
+  (:goal (at s2)))
+"""
+
+
+def test_atoms_that_hold_at_once_are_never_said_not_to(tmp_path):
+    """hop(s1, s2)'s link and road hold, and a negated static atom, blocked(s2), switches
+    it off: its positive static atoms do hold at once, so no "cannot hold at once" is
+    claimed (it was, for link(?a, s2) and road(?a, s2))."""
+    (tmp_path / "domain.pddl").write_text(BLOCKED_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(BLOCKED_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    findings = check(task, task.domain.actions, task.problem.goal).findings
+    assert findings and not any(f.together for f in findings)
+    assert "cannot hold at once" not in api.explain(task).text

@@ -15,7 +15,7 @@ from .engines import Step
 from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import LIMITS, Call, Goal, Missing, Run, Why, show_goal
 from .repair import NO_REPAIRS, Repair, Repairs
-from .static_check import show
+from .static_check import Finding, show
 from .virtual import VirtualSet, ground_effect
 
 #: the keys of an alternative in the JSON report's `alternatives`
@@ -334,26 +334,34 @@ def _static(run: Run) -> list[str]:
     # a subgoal of the goal list after the first is needed by the plan one level up
     goal = "the goal needs" if len(run.goal_list) < 2 else "a plan one level up needs"
     for f in run.findings:
-        atoms = " and ".join(spaced(show(a)) for a in f.unmet) or "its static preconditions"
-        verb = "does" if len(f.unmet) == 1 else "do"
+        why = _why(f)
         free = ", ".join(f"?{v.lstrip('?')}" for v in f.open)
         some = f" for any {free}" if free else ""
         if f.virtual:
             lines.append(
                 f"(not even the virtual action {spaced(f.achiever)} can make "
-                f"{spaced(f.needed)}: {atoms} {verb} not hold)"
+                f"{spaced(f.needed)}: {why})"
             )
         elif f.needed_by is not None:
             lines.append(
-                f"{spaced(f.achiever)} cannot be done{some} because {atoms} {verb} not "
-                f"hold, yet {spaced(f.needed)} is needed for {spaced(f.needed_by)}"
+                f"{spaced(f.achiever)} cannot be done{some} because {why}, yet "
+                f"{spaced(f.needed)} is needed for {spaced(f.needed_by)}"
             )
         else:
             lines.append(
-                f"{spaced(f.achiever)} cannot be done{some} because {atoms} {verb} not "
-                f"hold, yet {goal} {spaced(f.needed)}"
+                f"{spaced(f.achiever)} cannot be done{some} because {why}, yet {goal} "
+                f"{spaced(f.needed)}"
             )
     return lines
+
+
+def _why(f: Finding) -> str:
+    """`next(n8, ?n1) does not hold`, or, for atoms that each have a match but no one
+    binding of the open variables matches all, `... cannot hold at once`."""
+    atoms = " and ".join(spaced(show(a)) for a in f.unmet) or "its static preconditions"
+    if f.together:
+        return f"{atoms} cannot hold at once"
+    return f"{atoms} {'does' if len(f.unmet) == 1 else 'do'} not hold"
 
 
 def _layout(run: Run) -> list[str]:

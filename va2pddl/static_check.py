@@ -9,6 +9,7 @@ paper says). Pure model logic: no planner is called.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 from .dsl.syntax import And, Atom, Const, Not, Var, When, conjuncts, dnf
@@ -21,6 +22,9 @@ Binding = dict[str, str]
 #: examined is reported as unknown, never as blocked. The largest task at hand, the
 #: 200-room corridor, needs far fewer (see the issue note of issue 9).
 MAX_BINDINGS = 1_000_000
+#: join steps for each test of the search for static atoms that cannot hold together; a
+#: test past it keeps its atom (the set stays one that no binding meets, if not minimal)
+CONFLICT_BINDINGS = 20_000
 
 
 class _OutOfBudget(Exception):
@@ -37,6 +41,7 @@ class Finding:
     needed_by: str | None  # the goal-related action that needs it, e.g. openDoor(door14,...)
     virtual: bool = False  # the achiever is a virtual action
     open: tuple[str, ...] = ()  # the achiever's parameters that no binding fixes
+    together: bool = False  # each unmet atom alone has a match, no binding meets them all
 
 
 @dataclass(frozen=True)
@@ -151,11 +156,11 @@ def static_join(task: Task) -> Callable[[list[Atom], int], list[Binding] | None]
     ctx = _context(task, ())
 
     def join(atoms: list[Atom], limit: int) -> list[Binding] | None:
-        ctx.spent, ctx.limit = 0, limit
-        try:
-            return list(ctx._join(atoms, {}))
-        except _OutOfBudget:
-            return None
+        with ctx.budget(limit):
+            try:
+                return list(ctx._join(atoms, {}))
+            except _OutOfBudget:
+                return None
 
     return join
 
@@ -165,7 +170,8 @@ def _context(task: Task, actions: tuple[Action, ...]) -> _Context:
     assert task.problem is not None
     statics = {p.name for p in task.domain.predicates if p.static}
     init = frozenset((f.pred, tuple(str(a) for a in f.args)) for f in task.problem.init)
-    return _Context(statics, facts_by_predicate(task.problem), actions, init, task.objects)
+    types = {p.name for p in task.domain.predicates if p.is_type}
+    return _Context(statics, facts_by_predicate(task.problem), actions, init, task.objects, types)
 
 
 def _without_kinds(findings: list[Finding], task: Task) -> tuple[Finding, ...]:
@@ -182,9 +188,9 @@ def without_types(findings, task: Task) -> tuple[Finding, ...]:
 
 
 class _Context:
-    def __init__(self, statics, facts, actions, init, objects):
+    def __init__(self, statics, facts, actions, init, objects, types):
         self.statics, self.facts, self.actions, self.init = statics, facts, actions, init
-        self.objects = objects
+        self.objects, self.types = objects, types  # types: the PDDL types among the statics
         self.spent = 0
         self.limit = MAX_BINDINGS
         self._index: dict[tuple, dict[tuple, list[tuple[str, ...]]]] = {}
@@ -274,17 +280,61 @@ class _Context:
 
     def finding(self, a: Action, theta: Binding, lit: Atom | Not, needed_by: str | None):
         """Why `a` has no grounding under theta: the static atoms that no fact matches,
-        or, when each alone is met, all of them (they cannot be met together)."""
+        or, when each alone is met, a few that cannot be met together (_together)."""
         unmet: list[Atom] = []
+        together = False
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             # one atom at a time, through the index: cheap, and no part of the budget
             alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
+            if not alone and (conflict := self._together(atoms, theta)) is not None:
+                alone, together = conflict, True
             unmet += [fill(x, theta) for x in (alone or atoms) if fill(x, theta) not in unmet]
         free = tuple(p for p in a.params if p not in theta)
         return Finding(
-            tuple(unmet), _show(a, theta), _lit(lit, theta), needed_by, a.kind != NORMAL, free
+            tuple(unmet),
+            _show(a, theta),
+            _lit(lit, theta),
+            needed_by,
+            a.kind != NORMAL,
+            free,
+            together and len(unmet) > 1,
         )
+
+    def _together(self, atoms: list[Atom], theta: Binding) -> list[Atom] | None:
+        """A subset-minimal set of `atoms` that no binding meets at once, each alone being
+        met: `MOVE-DIR(?ppos, pos-4-2, ?dir)` and `MOVE-DIR(pos-4-2, ?to, ?dir)` for a
+        corner, not also `player(player-01)`, which holds. A fact drops out at once (it
+        holds whatever the rest binds); then each atom, types first, whose removal leaves
+        the rest still unmet together. A test past CONFLICT_BINDINGS keeps its atom. None
+        where they do hold at once, or that is not known within the bound (a negated static
+        precondition blocks the grounding instead): no such set is claimed."""
+        keep = [x for x in atoms if not self._is_fact(x, theta)]
+        if self._met(keep, theta) is not False:
+            return None
+        for x in sorted(keep, key=lambda x: x.pred not in self.types):
+            rest = [y for y in keep if y is not x]
+            if self._met(rest, theta) is False:
+                keep = rest
+        return keep
+
+    def _met(self, atoms: list[Atom], theta: Binding) -> bool | None:
+        """Whether one binding meets all `atoms` at once; None past CONFLICT_BINDINGS."""
+        with self.budget(CONFLICT_BINDINGS):
+            try:
+                return next(self._join(atoms, dict(theta)), None) is not None
+            except _OutOfBudget:
+                return None
+
+    @contextmanager
+    def budget(self, limit: int) -> Iterator[None]:
+        """Join steps counted afresh against `limit` inside, the check's own count after."""
+        saved = self.spent, self.limit
+        self.spent, self.limit = 0, limit
+        try:
+            yield
+        finally:
+            self.spent, self.limit = saved
 
 
 def _precondition_with_conditions(a: Action):
