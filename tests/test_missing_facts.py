@@ -25,7 +25,7 @@ from va2pddl.missing_facts import (
 )
 from va2pddl.orchestrate import facts
 from va2pddl.orchestrate.run import Run, Why
-from va2pddl.peers import odd
+from va2pddl.peers import mirrored, odd
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
 from va2pddl.report.text import as_markdown
@@ -381,3 +381,121 @@ def test_the_check_is_off_in_the_paper_s_mode_and_with_the_flag(runner, tmp_path
     report = json.loads(out.read_text())
     assert report["missing_fact"] is None
     assert "facts" not in {x["purpose"] for x in report["calls"]}
+
+
+FINISH_DOMAIN = """(define (domain finish)
+  (:requirements :typing :action-costs)
+  (:types part board)
+  (:predicates (ready ?o - object) (done ?p - part) (ok ?p - part) (polished ?p - part))
+  (:functions (total-cost) - number)
+  (:action make-ready
+    :parameters (?p - part)
+    :precondition (ok ?p)
+    :effect (ready ?p))
+  (:action polish
+    :parameters (?p - part)
+    :precondition (ok ?p)
+    :effect (polished ?p))
+  (:action finish-on-board
+    :parameters (?p - part ?b - board)
+    :precondition (ready ?b)
+    :effect (and (done ?p) (increase (total-cost) 1)))
+  (:action finish-alone
+    :parameters (?p - part)
+    :precondition (and (ready ?p) (polished ?p))
+    :effect (and (done ?p) (increase (total-cost) 1))))
+"""
+
+FINISH_PROBLEM = """(define (problem p1) (:domain finish)
+  (:objects p1 - part b1 - board)
+  (:init (= (total-cost) 0))
+  (:goal (done p1))
+  (:metric minimize (total-cost)))
+"""
+
+
+def test_a_lack_that_an_action_schema_could_fill_is_searched_for_a_missing_fact(tmp_path):
+    """No ground action makes ready(b1) (make-ready readies parts only), and the plan with
+    the fewest virtual steps readies the board (the part would need two, ready and
+    polished): a lack of action, with no static fact to blame. But make-ready has the
+    effect, and ok(p1), the fact this task lacks, gives a plan another way: the search
+    runs and names it (woodworking without is-smooth(smooth) ended with a
+    lack on a board's surface and no word of the fact)."""
+    (tmp_path / "domain.pddl").write_text(FINISH_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(FINISH_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    e = api.explain(task, repair=NO_REPAIR)
+    assert e.status == "lack_of_action", e.text
+    assert "no action makes ready(b1) true" in e.text, e.text
+    assert e.to_dict()["missing_fact"]["fact"] == "ok(p1)", e.text
+    assert "adding ok(p1) to the initial state gives a plan" in e.text
+
+
+LINKS_DOMAIN = """(define (domain links)
+  (:predicates (at ?x) (link ?x ?y))
+  (:action go
+    :parameters (?x ?y)
+    :precondition (and (at ?x) (link ?x ?y))
+    :effect (and (at ?y) (not (at ?x)))))
+"""
+
+#: links both ways between a, b and c, and from c to d, but none back from d
+LINKS_PROBLEM = """(define (problem back) (:domain links)
+  (:objects a b c d)
+  (:init (at d) (link a b) (link b a) (link b c) (link c b) (link c d))
+  (:goal (at a)))
+"""
+
+
+def test_the_twin_of_a_fact_of_a_two_way_relation_is_tried_first(tmp_path):
+    """Four of the five links have their twin, so a link is a two-way relation, and
+    link(d, c), the twin of link(c, d), is the one missing fact tried first. Among all
+    eleven candidates a planner took a shortcut from d straight to a, which no road map
+    has; the report names the road back instead."""
+    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    found = near_misses(task).atoms
+    assert len(found) == 11 and mirrored(task, found) == (atom("link(d,c)"),)
+    fake = Scripted([NO, NO])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
+    assert facts.missing_fact(c).ruled_out == 11
+    assert [x.goal.split(" [")[1] for x in c.calls] == [
+        "one static fact added, the twin of a fact]",
+        "one static fact added]",
+    ]
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert offered == {f"{MAY_PREFIX}link(d, c)"}
+    e = api.explain(task, repair=NO_REPAIR)
+    assert e.to_dict()["missing_fact"]["fact"] == "link(d,c)", e.text
+
+
+def test_a_relation_whose_facts_are_mostly_one_way_has_no_twins(tmp_path):
+    """Links one way round a ring (a to b to c to a) and from c to d: no link has its
+    twin, so none is missing one, and no candidate is tried before the others."""
+    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(
+        LINKS_PROBLEM.replace("(link b a) (link b c) (link c b)", "(link b c) (link c a)")
+    )
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    assert mirrored(task, near_misses(task).atoms) == ()
+
+
+def test_a_twin_maps_the_other_arguments_as_the_facts_own_twins_do(tmp_path):
+    """step(a, b, right) has its twin step(b, a, left), and so on: the twin of step(c, d,
+    right) is step(d, c, left), not step(d, c, right), nor step(b, a, right), beside
+    step(b, a, left) already (sokoban got `MOVE-DIR(pos-4-5, pos-4-4, dir-right)`)."""
+    (tmp_path / "domain.pddl").write_text(
+        LINKS_DOMAIN.replace("(link ?x ?y)", "(step ?x ?y ?d)")
+        .replace("(link ?x ?y))", "(step ?x ?y ?d))")
+        .replace(":parameters (?x ?y)", ":parameters (?x ?y ?d)")
+    )
+    steps = "(step a b right) (step b a left) (step b c right) (step c b left) (step c d right)"
+    (tmp_path / "problem.pddl").write_text(
+        LINKS_PROBLEM.replace("(:objects a b c d)", "(:objects a b c d left right)").replace(
+            "(link a b) (link b a) (link b c) (link c b) (link c d)", steps
+        )
+    )
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    wanted = ("step(d,c,left)", "step(d,c,right)", "step(b,a,right)", "step(a,d,left)")
+    assert mirrored(task, tuple(atom(x) for x in wanted)) == (atom("step(d,c,left)"),)

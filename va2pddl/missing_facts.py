@@ -64,7 +64,7 @@ def near_misses(task: Task) -> Candidates:
             for i, s in enumerate(pos):
                 if s.pred not in statics or s.pred in negated or not s.args:
                     continue
-                here = _omitting(s, pos[:i] + pos[i + 1 :], neg, join, facts, task.objects)
+                here = omitting(s, pos[:i] + pos[i + 1 :], neg, join, facts, task.objects)
                 if here is None:
                     cut = True
                     continue
@@ -74,7 +74,7 @@ def near_misses(task: Task) -> Candidates:
     return Candidates(tuple(found), cut)
 
 
-def _omitting(s: Atom, rest: list[Atom], neg: list[Atom], join, facts, objects):
+def omitting(s: Atom, rest: list[Atom], neg: list[Atom], join, facts, objects):
     """The groundings of s, no fact, where the other static atoms `rest` are facts and no
     negated one `neg` is (a variable that none of them binds takes every object); None
     past a bound."""

@@ -1,7 +1,8 @@
 """What an object lacks where its peers have it: `missing_facts(task, objects)` proposes
 initial facts (repair candidates, repair/candidates.py), `odd(task, atoms)` picks the
 atoms that would fill such a gap (the first missing static facts tried,
-orchestrate/facts.py).
+orchestrate/facts.py), and `mirrored(task, atoms)` those that would be the twin of a fact
+of a relation whose facts mostly come in twins (a road back, a move the other way).
 
 An object's signature is the set of places (predicate, position) where it stands in the
 initial facts. Its peers are the other objects whose signature holds all of it. When at
@@ -101,3 +102,43 @@ def _completed(pred: str, i: int, o: str, seen: list[Atom], peers: list[str]):
             values.append([v for v, _n in counts.most_common()])
     for args in product(*values):
         yield Atom(pred, tuple(Const(a) for a in args))
+
+
+def mirrored(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:
+    """The atoms that are the twin of an initial fact, of a predicate at least half of
+    whose facts have their twin too: roads and links both ways (`road(a, b)` beside
+    `road(b, a)`), sokoban's `MOVE-DIR(pos-2-4, pos-2-3, dir-up)` beside
+    `MOVE-DIR(pos-2-3, pos-2-4, dir-down)`, pegsol's `IN-LINE` read backwards (_twins)."""
+    assert task.problem is not None
+    facts: dict[str, set[tuple[str, ...]]] = {}
+    for f in task.problem.init:
+        facts.setdefault(f.pred, set()).add(tuple(t.name for t in f.args))
+    twins = {p: _twins(rows) for p, rows in facts.items()}
+    return tuple(
+        a for a in atoms if a.pred in twins and tuple(t.name for t in a.args) in twins[a.pred]
+    )
+
+
+def _twins(rows: set[tuple[str, ...]]) -> set[tuple[str, ...]]:
+    """The twins of a relation's facts that are no facts, where at least half of its
+    facts have theirs (else none). A twin reverses a fact's arguments, or swaps its first
+    two and maps the others as the facts' own twins do (`dir-down` to `dir-up`, learnt
+    from the pairs both ways). A fact that relates an object to itself is not counted."""
+    related = [r for r in rows if len(r) > 1 and r[0] != r[1]]
+    back: dict[tuple[str, ...], list[tuple[str, ...]]] = {}
+    for r in related:
+        back.setdefault(r[:2], []).append(r[2:])
+    counts = Counter((r[2:], rest) for r in related for rest in back.get((r[1], r[0]), ()))
+    mapped: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for (rest, other), _n in counts.most_common():
+        mapped.setdefault(rest, other)
+
+    def of(r: tuple[str, ...]) -> set[tuple[str, ...]]:
+        out = {r[::-1]}
+        if r[2:] in mapped:
+            out.add((r[1], r[0]) + mapped[r[2:]])
+        return out
+
+    if not related or 2 * sum(bool(of(r) & rows) for r in related) < len(related):
+        return set()
+    return {t for r in related for t in of(r)} - rows

@@ -83,6 +83,12 @@ class VirtualSet:
         }
 
 
+def produced(domain: Domain) -> set[tuple[str, bool]]:
+    """The (predicate, polarity) of every literal that some action's effect makes so,
+    conditional effects included: where Algorithm 1 makes a semi virtual action."""
+    return {(atom.pred, pos) for a in domain.actions for atom, pos in a.literal_effects()}
+
+
 def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ()) -> VirtualSet:
     """Algorithm 1: two virtual actions a dynamic predicate, semi where some action has the
     literal (with its polarity, conditional effects included) among its effects, else full.
@@ -105,9 +111,7 @@ def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ())
             f"by va2pddl; rename it",
             reserved.span,
         )
-    produced = {
-        (atom.pred, positive) for a in domain.actions for atom, positive in a.literal_effects()
-    }
+    made = produced(domain)
     c = max((a.cost for a in domain.actions), default=1) or 1
     costs = {SEMI: c * max_steps, FULL: c * max_steps * max_steps}
     names = {a.name.lower() for a in domain.actions}
@@ -117,7 +121,7 @@ def virtual_actions(domain: Domain, max_steps: int, exclude: Iterable[str] = ())
         if not p.virtual or p.name in excluded:
             continue
         for positive in (True, False):
-            kind = SEMI if (p.name, positive) in produced else FULL
+            kind = SEMI if (p.name, positive) in made else FULL
             action = _virtual(p, positive, kind, costs[kind])
             if action.name.lower() in names:
                 raise Va2pddlError(

@@ -16,18 +16,20 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..defaults import FACTS_SECONDS
-from ..dsl.syntax import Atom, Not
+from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import Outcome
 from ..missing_facts import added_facts, near_misses, with_fact_actions
-from ..peers import odd
+from ..peers import mirrored, odd
 from ..static_check import instance_of, shown
-from ..virtual import at_most_one
+from ..virtual import at_most_one, produced
 from .calls import Caller
 from .run import Missing, Run
 
 ONE = " [one static fact added]"
 NAMED = " [one unmet static fact added]"
 ODD = " [one static fact added, that peers have]"
+TWIN = " [one unmet static fact added, the twin of a fact]"
+TWIN_ANY = " [one static fact added, the twin of a fact]"
 
 
 @dataclass(frozen=True)
@@ -45,10 +47,11 @@ class Search:
 def with_missing(c: Caller, out: Run) -> Run:
     """The run with the static fact whose addition gives a plan, where a call found one:
     beyond the paper, once stage 0 proved no plan, after any verdict but a lack of action
-    that no static fact blocks, and not on a large task (SHARE_ATOMS). Where stage 3 found
+    that no static fact blocks and no action schema's effect could fill
+    (_some_schema_makes), and not on a large task (SHARE_ATOMS). Where stage 3 found
     the achievers of a subgoal blocked and the calls prove that no one candidate fact gives
     a plan, the verdict becomes a lack of action (blocked_lack)."""
-    if out.verdict == "lack_of_action" and not out.findings:
+    if out.verdict == "lack_of_action" and not out.findings and not _some_schema_makes(c, out):
         return out  # no action has the effect: a static fact would not give it one
     if c.large:
         return out  # its translation alone takes longer than the calls' bound
@@ -79,6 +82,18 @@ def with_missing(c: Caller, out: Run) -> Run:
     if found.ruled_out:
         notes += (proof(found),)
     return replace(out, missing=found.missing, notes=notes)
+
+
+def _some_schema_makes(c: Caller, out: Run) -> bool:
+    """Whether an action schema has the literal of some virtual step of the plan among its
+    effects: the lack is one of the ground actions (none reaches that atom), and a static
+    fact may open another way to the goal (woodworking without `is-smooth(smooth)`: no
+    action smooths board b1, but the fact lets a part be varnished where it is smooth)."""
+    made = produced(c.task.domain)
+    return any(
+        (atom_of(lit).pred, isinstance(lit, Atom)) in made
+        for lit in c.virtual.literals(out.plan or ()).values()
+    )
 
 
 def proof(found: Search) -> str:
@@ -122,7 +137,9 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     candidates that match an unmet
     static atom the stages `named` are tried first: where one of them does it, it is the
     one reported (the paper's Case 3 names isCard(key14), and keyDoor(key12, door14) would
-    do as well). Then those that put an object where its peers stand and it does not
+    do as well); among them, those that are the twin of a fact first (peers.mirrored:
+    sokoban's missing move up beside the move down, not a move that skips a cell). Then
+    the twins among all, then those that put an object where its peers stand and it does not
     (peers.odd: grid's `place(node0-2)`, where every other node is a place, before a lock
     of another shape); the others only where those are proved not to."""
     found = near_misses(c.task)
@@ -135,7 +152,15 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     first = tuple(a for a in found.atoms if any(instance_of(x, a) for x in named))
     one: Outcome | None = None
     tried: set[Atom] = set()
-    for atoms, tag in ((first, NAMED), (odd(c.task, found.atoms), ODD), (found.atoms, ONE)):
+    twins = mirrored(c.task, found.atoms)
+    tiers = (
+        (tuple(a for a in twins if a in first), TWIN),
+        (first, NAMED),
+        (twins, TWIN_ANY),
+        (odd(c.task, found.atoms), ODD),
+        (found.atoms, ONE),
+    )
+    for atoms, tag in tiers:
         if one is not None and one.status != "unsolvable":
             break  # a plan, or a try that ran out: one with more candidates fares no better
         if atoms and not set(atoms) <= tried:
