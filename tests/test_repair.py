@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -586,3 +587,62 @@ def test_all_on_pddl_input_names_where_the_missing_truck_would_be_needed():
     assert len(rings) >= 2 and len(set(rings)) == len(rings)
     assert any(r and any(atom.startswith("at(truck2,") for atom in r) for r in rings)
     assert all(a.status != "unexplained" for a in e.alternatives)
+
+
+HOP = """
+static { item(I). spot(S). link(A, B). free(S). }
+dynamic { inside(I) : item(I). }
+action {
+  name: hop(I, A, B, C).
+  precondition: item(I) & link(A, B) & link(B, C) & free(C).
+  effect: inside(I).
+}
+init { item(a). SPOTS link(s7, s8). link(s8, s5). free(s9). }
+goal { inside(a). }
+"""
+
+
+def test_atoms_that_cannot_hold_at_once_are_first_completed_by_one_fact(tmp_path):
+    """hop(a, ?A, ?B, ?C) needs two links in a row that end at a free spot: s7 to s8 to
+    s5, and only s9 is free. No second link ends at a free spot: link(?B, ?C) and
+    free(?C) cannot hold at once. The facts that complete a binding of the other atom,
+    free(s8) and free(s5), are the first candidates; filling the variables with any spots
+    put eight guesses first (link(a, s9), ...), none of them free(s5), which the planner
+    then verifies as the repair."""
+    from va2pddl.static_check import check
+
+    path = tmp_path / "task.va"
+    path.write_text(HOP.replace("SPOTS", " ".join(f"spot(s{i})." for i in range(1, 10))))
+    task = api.load(path)
+    findings = check(task, task.domain.actions, task.problem.goal).findings
+    assert [f.together for f in findings] == [True]
+    run = Run("static_unmet", 3, "test", findings=findings, goal_list=(task.problem.goal,))
+    main, _ = tiers(run, task, _vset(task))
+    first = {c.literal for cand in main[:2] for c in cand}
+    assert first == {_atom("free", "s8"), _atom("free", "s5")}
+    e = api.explain(task)
+    assert [r["literal"] for r in e.to_dict()["repairs"]][:1] == ["free(s5)"], e.text
+
+
+FREECELL = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "solvable" / "freecell"
+
+
+@pytest.mark.skipif(not FREECELL.is_dir(), reason="needs ../shared/benchmarks")
+def test_freecell_without_a_home_cards_value_is_repaired_by_that_value(tmp_path):
+    """A competition freecell task without `(value diamond0 N0)`: no card can go home on
+    diamond0, whose value is unknown. Each static atom of sendtohome has a match, but no
+    binding meets them all, and the repair that completes the others, the home card's
+    value, is tried early (its peers club0, heart0 and spade0 have theirs) and verified.
+    The 8 repair calls used to go to `suit(diamondA, club)` and its like."""
+    text = (FREECELL / "pfile1" / "problem.pddl").read_text()
+    assert "(value diamond0 N0)" in text
+    (tmp_path / "problem.pddl").write_text(text.replace("(value diamond0 N0)", ""))
+    task = api.load(FREECELL / "pfile1" / "domain.pddl", tmp_path / "problem.pddl")
+    e = api.explain(task)
+    assert e.status == "static_unmet" and "cannot hold at once" in e.text, e.text
+    best = e.to_dict()["repairs"][0]
+    assert (best["kind"], best["literal"], best["verified"]) == (
+        "add_fact",
+        "value(diamond0,N0)",
+        True,
+    ), e.text

@@ -14,8 +14,9 @@ found a plan with it (search.py). Where they come from:
   subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses), a goal
   literal last (a fact left out that the goal states as holding already; search.py
   keeps no plan of no steps);
-- a static precondition unmet: its static facts added, a variable in them filled with the
-  objects that fit;
+- a static precondition unmet: for atoms that cannot hold at once, first each one that a
+  binding of the others grounds; then its static facts added, a variable in them filled
+  with the objects that fit;
 - any cause: initial facts that an object the explanation names lacks where its peers
   have them (va2pddl/peers.py: a node that is no `place`, a truck that is nowhere);
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
@@ -38,11 +39,11 @@ from __future__ import annotations
 from itertools import combinations, islice, product
 
 from ..dsl.syntax import Atom, Const, Not, Var, atom_of
-from ..missing_facts import covered
-from ..model import FULL, SEMI, Task
+from ..missing_facts import covered, omitting
+from ..model import FULL, SEMI, Task, facts_by_predicate
 from ..orchestrate import Run
-from ..peers import missing_facts
-from ..static_check import fill
+from ..peers import mirrored, missing_facts, odd
+from ..static_check import Finding, fill, static_join
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
 from .schema import effects, fits, new_action, param_kinds, roles, unbalanced, undoing
@@ -204,7 +205,13 @@ def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
     where = roles(task)
     named = _named(run)
     objects = sorted(task.objects, key=lambda o: (o not in named, task.objects.index(o)))
+    assert task.problem is not None
+    # the static join and the facts, made once, where some atoms cannot hold at once
+    together = any(f.together for f in run.findings)
+    near = (static_join(task), facts_by_predicate(task.problem)) if together else None
     for f in run.findings:
+        if f.together and near:  # one fact that completes the others, before guesses
+            out += [(Change(ADD_FACT, "init", x),) for x in _near_misses(f, task, *near)]
         a = actions.get(f.achiever.split("(")[0])
         kinds = param_kinds(a, task) if a is not None and not f.virtual else {}
         free = sorted({v.name for x in f.unmet for v in x.variables()})
@@ -220,6 +227,24 @@ def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
             out.append(tuple(Change(ADD_FACT, "init", x) for x in atoms if x not in init))
     singles: list[Candidate] = [(c,) for cand in out for c in cand]
     return [c for c in dict.fromkeys(out + singles) if c]
+
+
+def _near_misses(f: Finding, task: Task, join, facts) -> list[Atom]:
+    """For static atoms that cannot hold at once (static_check.Finding.together): each one
+    filled by a binding that meets all the others, where that grounds it (the near misses
+    of missing_facts.py, for this finding's atoms alone). freecell without
+    `value(diamond0, N0)`: suit, value and successor meet for every card but the home
+    card's value, and this names that very fact, first of them since the other home
+    cards have a value (peers.odd). `join` and `facts` are
+    static_check.static_join's and the task's initial facts."""
+    out: list[Atom] = []
+    for x in f.unmet:
+        rest = [y for y in f.unmet if y is not x]
+        out += omitting(x, rest, [], join, facts, ()) or ()
+    atoms = tuple(dict.fromkeys(out))
+    # the twin of a fact, then a fact that an object's peers have, first (peers.py)
+    first = mirrored(task, atoms) + odd(task, atoms)
+    return list(dict.fromkeys(first + atoms))[:MAX_GROUNDINGS]
 
 
 def _static_effects(task: Task, steps, statics: list[Candidate]) -> list[Candidate]:
