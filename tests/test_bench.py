@@ -114,6 +114,11 @@ def test_a_small_bench_runs_end_to_end(runner, tmp_path):
     assert header.startswith("task,family,size,config,expected,status,correct")
     assert (out / "accuracy.png").stat().st_size > 1000
     assert "accuracy" in result.stdout
+    # each run's report as explain prints it, beside the tables that score it
+    assert "text" not in rows[0] and "text" not in header.split(",")
+    report = (out / "reports" / "default" / "case1.txt").read_text()
+    assert report.startswith("lack of action") and "door12" in report, report
+    assert "plan" in (out / "reports" / "default" / "case0-solvable.txt").read_text()
 
 
 def test_bench_refuses_unknown_suites_and_configurations(runner, tmp_path):
@@ -197,3 +202,30 @@ def test_sigterm_to_explain_kills_the_planner_call_under_way(tmp_path):
     proc.wait(timeout=30)
     time.sleep(1)
     assert set(_planner_processes()) - before == set()
+
+
+def test_a_row_merged_from_results_json_leaves_its_report_as_it_was(tmp_path):
+    """results.json holds no report text, so a row read back from it (benchmarks/merge.py)
+    has none: writing it keeps the report a run wrote, instead of emptying it."""
+    fields = dict(
+        family="f",
+        size=1,
+        config="default",
+        expected="layout",
+        status="layout",
+        correct=True,
+        stage=2,
+        wall=1.0,
+        planner_seconds=0.5,
+        own_seconds=0.5,
+        startup=0.1,
+        calls=2,
+        peak_mb=10.0,
+        reason="",
+    )
+    run.write_results([run.Row("t1", **fields, text="layout problem: ...")], tmp_path)
+    report = tmp_path / "reports" / "default" / "t1.txt"
+    assert report.read_text() == "layout problem: ...\n"
+    merged = json.loads((tmp_path / "results.json").read_text())
+    run.write_results([run.Row(**{**r, "causes": tuple(r["causes"])}) for r in merged], tmp_path)
+    assert report.read_text() == "layout problem: ...\n"

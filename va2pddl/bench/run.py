@@ -55,6 +55,7 @@ class Row:
     repair_seconds: float = 0.0
     best_repair: str = ""  # the best repair's first change: kind where literal
     repair_note: str = ""  # where none was verified: why (no candidate; tried; the bound)
+    text: str = ""  # the report as `explain` prints it: in OUT/reports/, not in the tables
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -142,6 +143,7 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         round(result.get("repair_seconds", 0.0), 3),
         _best(result.get("repairs", [])),
         _repair_note(result),
+        result.get("text") or result.get("reason", ""),
     )
 
 
@@ -210,16 +212,20 @@ def run_matrix(
 
 
 def write_results(rows: list[Row], out: Path) -> list[Path]:
+    """results.csv and results.json, one row a run; each run's report, as `explain`
+    prints it, in reports/CONFIG/TASK.txt (what the scores rest on, to read)."""
     out.mkdir(parents=True, exist_ok=True)
-    fields = list(Row.__dataclass_fields__)
+    table = [{k: v for k, v in asdict(r).items() if k != "text"} for r in rows]
     with open(out / "results.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields)
+        w = csv.DictWriter(fh, fieldnames=list(table[0]) if table else [])
         w.writeheader()
-        w.writerows(asdict(r) for r in rows)
-    (out / "results.json").write_text(
-        json.dumps([asdict(r) for r in rows], indent=1), encoding="utf-8"
-    )
-    return [out / "results.csv", out / "results.json"]
+        w.writerows(table)
+    (out / "results.json").write_text(json.dumps(table, indent=1), encoding="utf-8")
+    for r in (r for r in rows if r.text):  # merged from results.json (merge.py): kept as is
+        path = out / "reports" / r.config / f"{r.task}.txt"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(r.text + "\n", encoding="utf-8")
+    return [out / "results.csv", out / "results.json", out / "reports"]
 
 
 def summary(rows: list[Row], timeout: float) -> list[dict]:

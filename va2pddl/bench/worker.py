@@ -60,6 +60,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "stage": e.stage,
         "limited": e.limited,
         "reason": "" if e.status != "unexplained" else e.text,
+        "text": e.text,
         "wall": wall,
         "startup": startup,
         "planner_seconds": planner,
