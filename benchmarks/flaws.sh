@@ -5,7 +5,8 @@
 # configuration on every variant (60 s a run, one run at a time: stage 0 and, where
 # up-symk is installed, the stages after it run two planner processes), how many of the
 # causes each report lists are real, whether each report's causes together are enough (and
-# which of them are needed), and where the relaxed model decides stage 1.
+# which of them are needed), and where the relaxed model decides stage 1. Each run's report
+# is kept in reports/default/set/..., as `explain` prints it.
 # The variants are made from others' files, so they stay in a temporary folder; only the
 # figures are kept.
 # About 35 minutes on 2 cores.
@@ -24,6 +25,8 @@ cp "$tmp/set/flaws.json" "$out/"
 for f in results.json results.csv precision.json together.json time_vs_size.png accuracy.png; do
     cp "$tmp/bench/$f" "$out/"
 done
+rm -rf "$out/reports" && cp -r "$tmp/bench/reports" "$out/"
 # no path of this machine in the committed files
 sed -i "s#$tmp/##g" "$out"/results.json "$out"/results.csv "$out"/precision.json "$out"/together.json
+find "$out/reports" -name '*.txt' -exec sed -i "s#$tmp/##g" {} +
 python3 benchmarks/flaws_table.py "$out"
