@@ -93,3 +93,31 @@ def test_a_moved_name_takes_no_untyped_constant_with_it():
     )
     d, _ = normalize(domain, PROBLEM)
     assert "(:constants key_2 - tool home)" in d
+
+
+PAIR_DOMAIN = """(define (domain pair)
+  (:predicates (in ?obj ?obj) (box ?obj) (item ?obj))
+  (:action put
+    :parameters (?i ?b)
+    :precondition (and (item ?i) (box ?b))
+    :effect (in ?i ?b)))
+"""
+PAIR_PROBLEM = """(define (problem p) (:domain pair)
+  (:objects cup crate)
+  (:init (item cup) (box crate))
+  (:goal (in cup crate)))
+"""
+
+
+def test_a_parameter_name_declared_twice_is_two_parameters(tmp_path):
+    """`(in ?obj ?obj)`, as a classic logistics domain declares it: UP's reader took it
+    for one parameter and refused every use of `in` at 1:1; Fast Downward reads it."""
+    d, _ = normalize(PAIR_DOMAIN, PAIR_PROBLEM)
+    assert "(in ?obj ?obj_2)" in d and d.count("\n") == PAIR_DOMAIN.count("\n")
+    task = api.load(*write(tmp_path, PAIR_DOMAIN, PAIR_PROBLEM))
+    assert task.domain.predicate("in").arity == 2
+    result = api.plan(task, "fast-downward-opt")
+    assert [str(s) for s in result.outcome.plan] == ["put(cup, crate)"]
+    # a third ?obj, and a name ?obj_2 of the declaration's own, stay apart too
+    d3, _ = normalize(PAIR_DOMAIN.replace("(in ?obj ?obj)", "(in ?obj ?obj_2 ?obj)"), None)
+    assert "(in ?obj ?obj_2 ?obj_3)" in d3

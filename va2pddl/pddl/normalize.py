@@ -15,6 +15,10 @@ file's (a column can move on a line that a rewrite touched):
     problem's objects.
  5. A type declared twice, once under `object` and once under another type (storage's
     `area`), keeps the narrower declaration.
+ 6. A parameter name given twice in a predicate's or function's declaration (a classic
+    logistics domain's `(in ?obj ?obj)`, which UP's reader takes for one parameter)
+    gets a suffix at its second place: `(in ?obj ?obj_2)`. A declaration's names bind
+    nothing, so no other text changes.
 """
 
 from __future__ import annotations
@@ -117,6 +121,29 @@ def _one_declaration_a_type(domain: str) -> str:
     return _blank_names(domain, types.items[1:], drop) if drop else domain
 
 
+def _distinct_parameters(domain: str) -> str:
+    """Rewrite 6, from the end of the text so that earlier offsets stay true."""
+    renames: list[tuple[Node, str]] = []
+    for s in define_items(domain):
+        if s.head not in (":predicates", ":functions"):
+            continue
+        for decl in s.items[1:]:
+            names = [n for n in decl.items[1:] if n.text.startswith("?")]
+            taken = {n.text.lower() for n in names}
+            seen: set[str] = set()
+            for n in names:
+                if n.text.lower() in seen:
+                    k = 2
+                    while f"{n.text}_{k}".lower() in taken:
+                        k += 1
+                    renames.append((n, f"{n.text}_{k}"))
+                    taken.add(f"{n.text}_{k}".lower())
+                seen.add(n.text.lower())
+    for n, name in sorted(renames, key=lambda r: -r[0].start):
+        domain = domain[: n.start] + name + domain[n.end :]
+    return domain
+
+
 def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str]:
     """Rewrite 4."""
     sections = define_items(domain)
@@ -181,11 +208,12 @@ def _groups(items: list[Node]) -> list[tuple[list[Node], int]]:
 
 
 def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
-    """The domain and problem texts with rewrites 1 to 5 applied. Raises Unbalanced."""
+    """The domain and problem texts with rewrites 1 to 6 applied. Raises Unbalanced."""
     parse(domain, "domain")
     if problem is not None:
         parse(problem, "problem")
     domain = _one_declaration_a_type(_no_either_in_predicates(_constants_first(_names(domain))))
+    domain = _distinct_parameters(domain)
     if problem is None:
         return domain, None
     return _constants_the_problem_declares(domain, _names(problem))
