@@ -37,7 +37,7 @@ def main(folder: Path) -> int:
 def _table(rows: list[dict], precision: dict) -> str:
     flaws = list(dict.fromkeys(r["flaw"] for r in rows if r["flaw"]))
     head = ["flaw", "tasks", "names the predicate", "names the atom", "median wall s"]
-    head += ["statuses", "causes real / checked (open)"]
+    head += ["statuses", "causes real / checked (open)", "as told: real / checked (open)"]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for flaw in [*flaws, "all"]:
         mine = [r for r in rows if r["flaw"] and (flaw == "all" or r["flaw"] == flaw)]
@@ -46,7 +46,9 @@ def _table(rows: list[dict], precision: dict) -> str:
         exact = sum(r["names_flaw"] == "exact" for r in atoms)
         statuses = Counter(r["status"] for r in mine)
         p = precision.get(flaw, {})
-        checked = p.get("real", 0) + p.get("not_real", 0)
+        told = precision.get("told_by_flaw", {}).get(flaw) or (
+            precision.get("told", {}) if flaw == "all" else {}
+        )
         cells = [
             flaw,
             len(mine),
@@ -54,10 +56,18 @@ def _table(rows: list[dict], precision: dict) -> str:
             f"{exact}/{len(atoms)} ({exact / len(atoms):.0%})" if atoms else "-",
             round(statistics.median(r["wall"] for r in mine), 2),
             ", ".join(f"{k} {v}" for k, v in statuses.most_common()),
-            f"{p.get('real', 0)}/{checked} ({p.get('open', 0)})" if p else "-",
+            _share(p),
+            _share(told),
         ]
         lines.append("| " + " | ".join(str(c) for c in cells) + " |")
     return "\n".join(lines)
+
+
+def _share(p: dict) -> str:
+    """`143/246 (31)`: real of the decided, and the open ones; `-` where none was checked."""
+    if not p:
+        return "-"
+    return f"{p.get('real', 0)}/{p.get('real', 0) + p.get('not_real', 0)} ({p.get('open', 0)})"
 
 
 if __name__ == "__main__":

@@ -9,7 +9,10 @@ an unmet static atom is added to the initial state and the task planned with the
 actions; any other literal is planned with the normal actions and the one ground virtual
 action that makes it so, the others off. A static atom with a variable (`road(?a,market)`)
 names no one fact and is counted apart, as `open`, and so is a call that ends without a
-plan or a proof. Writes OUT/precision.json and prints the figures per flaw type.
+plan or a proof. The figures are given per cause literal and, under `told`, per cause as
+the report tells it: the members of a lifted cause (`no action makes in(?p, t0) true, for
+?p = p2, p1, p0`: va2pddl/lift.py) are one cause, real when fixing them all, and nothing
+else, lets the task be planned. Writes OUT/precision.json and prints the figures per flaw type.
 """
 
 from __future__ import annotations
@@ -76,6 +79,23 @@ def real(task: Task, cause: str, timeout: float) -> str:
     return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
 
 
+def real_group(task: Task, members: tuple[str, ...], timeout: float) -> str:
+    """For causes the report tells as one lifted cause (bench.score.groups): `real` when
+    fixing all its members, and nothing else, lets the task be planned."""
+    ground = list(_fixable(task, list(members)).values())
+    if len(ground) < len(members):
+        return "open"
+    status = _fixed(task, ground, timeout)
+    return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
+
+
+def told(verdicts: dict[str, str], lifted: dict[str, str], groups) -> list[str]:
+    """The verdicts per cause as the report tells them: one a lifted cause, one each
+    other cause checked."""
+    grouped = {c for g in groups for c in g}
+    return list(lifted.values()) + [v for c, v in verdicts.items() if c not in grouped]
+
+
 def _fixable(task: Task, causes: list[str]) -> dict:
     """The causes that name one ground literal a fix can make so (a negated static atom
     cannot be added), each with its `_ground` answer."""
@@ -118,7 +138,7 @@ def main() -> int:
     suite = json.loads((args.out / "suite.json").read_text(encoding="utf-8"))
     tasks = {t["name"]: t for t in suite}
     checked: dict[str, dict] = {}
-    known: dict[tuple[str, str], str] = {}  # a task's cause is checked once for all configs
+    known: dict[tuple, str] = {}  # a task's cause is checked once for all configs
     for row in rows:
         if not row["flaw"] or not row["causes"]:
             continue
@@ -131,12 +151,19 @@ def main() -> int:
             if (row["task"], c) not in known:
                 known[row["task"], c] = real(task, c, args.timeout)
             verdicts[c] = known[row["task"], c]
+        lifted = {}
+        for g in map(tuple, row.get("groups") or ()):
+            if (row["task"], g) not in known:
+                known[row["task"], g] = real_group(task, g, args.timeout)
+            lifted[" & ".join(g)] = known[row["task"], g]
         checked[f"{row['task']} {row['config']}"] = {
             "flaw": row["flaw"],
             "config": row["config"],
             "causes": verdicts,
+            "lifted": lifted,
+            "told": told(verdicts, lifted, row.get("groups") or ()),
         }
-        print(row["task"], verdicts, flush=True)
+        print(row["task"], verdicts, lifted, flush=True)
     summary = _summary(checked.values())
     configs = dict.fromkeys(v["config"] for v in checked.values())
     by_config = {c: _summary([v for v in checked.values() if v["config"] == c]) for c in configs}
@@ -171,6 +198,11 @@ def _summary(runs) -> dict:
         for f in flaws
     }
     out["all"] = _figures([x for v in runs for x in v["causes"].values()])
+    # per cause as the report tells it: a lifted cause (lift.py) counts once
+    out["told"] = _figures([x for v in runs for x in v.get("told", v["causes"].values())])
+    out["told_by_flaw"] = {
+        f: _figures([x for v in runs if v["flaw"] == f for x in v.get("told", ())]) for f in flaws
+    }
     return out
 
 

@@ -127,6 +127,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "needed_for",
         "goal_subset",
         "no_action_for",
+        "lacks",
         "reason",
         "notes",
         "calls",

@@ -64,4 +64,4 @@ def test_the_pddl_users_example_runs(tmp_path, runner, monkeypatch):
         assert result.exit_code == 0, result.output
         outputs.append(result.stdout)
     assert "carry(Ball3, left)" in outputs[0] and "at(Ball3, roomA)" in outputs[0]
-    assert "no action makes at(Ball1, roomB) true" in outputs[-1]
+    assert "no action makes at(?b, roomB) true, for ?b = Ball" in outputs[-1]

@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import asdict, dataclass
 
-from .dsl.syntax import Atom, Not, atom_of
+from .dsl.syntax import Atom, Not
 from .engines import Step
+from .lift import Lifted, atom_text, lifted, shown, values_text
 from .model import FULL, NORMAL, SEMI, Task
 from .orchestrate import LIMITS, Call, Goal, Missing, Run, Why, show_goal
 from .repair import NO_REPAIRS, Repair, Repairs
@@ -33,6 +34,7 @@ CAUSE_KEYS = (
     "needed_for",
     "goal_subset",
     "no_action_for",
+    "lacks",
     "static_unmet",
     "missing_fact",
     "repairs",
@@ -82,6 +84,8 @@ class Explanation:
     alternatives: tuple[Explanation, ...] = ()  # --all: the other distinct causes
     reached_alone: str | None = None  # the layout's subgoal that normal actions reach alone
     missing: Missing | None = None  # a static fact whose addition gives a plan
+    # the literals no action makes so (full steps, then no_action), grouped (lift.py)
+    lacks: tuple[Lifted, ...] = ()
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -133,6 +137,9 @@ class Explanation:
             "needed_for": list(self.needed_for),
             "goal_subset": None if self.goal_subset is None else list(self.goal_subset),
             "no_action_for": list(self.no_action),
+            "lacks": [
+                {"literal": shown(g), "ground": [str(m) for m in g.members]} for g in self.lacks
+            ],
             "static_unmet": list(self.static_unmet),
             "missing_fact": None
             if self.missing is None
@@ -162,6 +169,8 @@ def explanation(
     if run.plan is not None:
         plan = tuple(_marked(s, vset) for s in run.plan)
     unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
+    full = _full_lacks(plan or (), vset, task)
+    lacks = tuple(g for g, _ in full) + tuple(lifted(list(run.no_action), task.domain))
     lines = _text(run, plan or (), vset, task)
     lines += _repairs(repairs)
     lines.append(trust(run))
@@ -187,6 +196,7 @@ def explanation(
         repairs,
         reached_alone=None if run.reached_alone is None else show_goal(run.reached_alone),
         missing=run.missing,
+        lacks=lacks,
     )
 
 
@@ -249,24 +259,24 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
     if run.verdict == "unexplained":
         return [f"no explanation: {run.reason}"] + [f"note: {n}" for n in run.notes]
     lines: list[str] = []
-    full = _once(s for s in plan if s.kind == FULL)
+    full = _full_lacks(plan, vset, task)
     if full:
         lines.append(
             "lack of action:"
             if run.verdict == "lack_of_action"
             else "lack of action and a layout problem:"
         )
-        for s, times in full:
-            lit = ground_effect(vset.by_name[s.action], s.args)
+        for g, times in full:
             need = "1 step of the plan needs it" if times == 1 else f"{times} steps need it"
-            lines.append(_no_action(lit, need))
+            lines.append(_no_action(g, need if len(g.members) == 1 else f"{times} steps need them"))
         if run.findings:
             lines.append("the actions that have such an effect are blocked by static facts:")
             lines += [f"  {line}" for line in _static(run)]
     if run.no_action:
         lines.append("lack of action:")
         need = "the goal" if len(run.goal_list) < 2 else "a plan one level up"
-        lines += [_no_action(lit, f"{need} needs it") for lit in run.no_action]
+        for g in lifted(list(run.no_action), task.domain):
+            lines.append(_no_action(g, f"{need} needs {'it' if len(g.members) == 1 else 'them'}"))
         if run.findings and not full:  # its actions blocked (orchestrate/facts.blocked_lack)
             how = "need what static facts block" if _deeper(run) else "are blocked by static facts"
             lines.append(f"the actions that have such an effect {how}:")
@@ -311,10 +321,23 @@ def _missing(m: Missing | None) -> list[str]:
     ]
 
 
-def _no_action(lit: Atom | Not, need: str) -> str:
-    """`  no action makes at(truck1, s1) true (the goal needs it)`."""
-    truth = "false" if isinstance(lit, Not) else "true"
-    return f"  no action makes {spaced(atom_of(lit))} {truth} ({need})"
+def _full_lacks(plan, vset: VirtualSet, task: Task) -> list[tuple[Lifted, int]]:
+    """The literals of the plan's full steps, grouped by predicate and polarity (lift.py:
+    `in(?p, t0)` for in(p2, t0), in(p1, t0) and in(p0, t0)), each with how many steps of
+    the plan take a member."""
+    times: Counter = Counter()
+    for s, n in _once(s for s in plan if s.kind == FULL):
+        times[ground_effect(vset.by_name[s.action], s.args)] += n
+    return [(g, sum(times[m] for m in g.members)) for g in lifted(list(times), task.domain)]
+
+
+def _no_action(g: Lifted, need: str) -> str:
+    """`  no action makes at(truck1, s1) true (the goal needs it)`; for a group, `  no
+    action makes in(?p, t0) true, for ?p = p2, p1, p0 (3 steps need them)`."""
+    truth = "false" if isinstance(g.literal, Not) else "true"
+    values = values_text(g)
+    some = f", for {values}" if values else ""
+    return f"  no action makes {spaced(atom_text(g))} {truth}{some} ({need})"
 
 
 def _for(step: Step | None) -> str:

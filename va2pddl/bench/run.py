@@ -56,6 +56,7 @@ class Row:
     best_repair: str = ""  # the best repair's first change: kind where literal
     repair_note: str = ""  # where none was verified: why (no candidate; tried; the bound)
     text: str = ""  # the report as `explain` prints it: in OUT/reports/, not in the tables
+    groups: tuple[tuple[str, ...], ...] = ()  # causes told as one lifted cause (score.groups)
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -144,6 +145,7 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         _best(result.get("repairs", [])),
         _repair_note(result),
         result.get("text") or result.get("reason", ""),
+        tuple(tuple(g) for g in result.get("groups", ())),
     )
 
 

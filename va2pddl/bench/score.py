@@ -49,6 +49,18 @@ def causes(report: dict) -> list[Cause]:
     return list(dict.fromkeys(out))
 
 
+def groups(report: dict) -> list[tuple[str, ...]]:
+    """The causes that the report tells as one lifted cause (`no action makes in(?p, t0)
+    true, for ?p = p2, p1, p0`: lift.py), each as the literals of its members, written as
+    the bench's rows write causes (`in(p2,t0)`, `not at(a,b)`); groups of one are left out."""
+    out = []
+    for g in report.get("lacks", ()):
+        found = [c for text in g["ground"] for c in literals(text)]
+        if len(found) > 1:
+            out.append(tuple(atom if positive else f"not {atom}" for _p, positive, atom in found))
+    return out
+
+
 def names_flaw(flaw: dict, found: list[Cause]) -> str:
     """`exact` (a removed fact's very atom, with its polarity), `predicate` (a cause on the
     flaw's predicate with its polarity; for a removed action, on one of its effects), or

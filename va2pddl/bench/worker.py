@@ -19,7 +19,7 @@ from pathlib import Path
 
 from ..orchestrate import REACHABILITY, TRANSLATION
 from . import configs
-from .score import causes
+from .score import causes, groups
 
 
 def _stop(signum, _frame):
@@ -72,6 +72,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "minimal": e.minimal,
         "mentions": mentions(report),
         "causes": causes(report),
+        "groups": groups(report),
         "repairs": report["repairs"],
         "repair_seconds": sum(c.seconds for c in e.calls if c.purpose == "repair"),
         "repair_search": report["repair_search"],
