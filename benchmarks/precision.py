@@ -51,11 +51,15 @@ def _ground(task: Task, cause: str):
 
 
 def _fixed(task: Task, ground: list, timeout: float) -> str:
-    """The status of the task with each ground static cause added as a fact and the one
+    """The status of the task with each ground static cause added as a fact (a negated
+    one removed) and the one
     ground virtual action of each other cause allowed (every other virtual action off)."""
     assert task.problem is not None
-    facts = [Atom(p.name, tuple(Const(a) for a in g)) for p, _, g in ground if p.static]
-    fixed = Task(task.domain, replace(task.problem, init=(*task.problem.init, *facts)))
+    static = [(Atom(p.name, tuple(Const(a) for a in g)), pos) for p, pos, g in ground if p.static]
+    facts = [a for a, pos in static if pos]
+    gone = {a for a, pos in static if not pos}
+    init = tuple(f for f in task.problem.init if f not in gone)
+    fixed = Task(task.domain, replace(task.problem, init=(*init, *facts)))
     if all(p.static for p, _, _ in ground):
         return api.plan(fixed, PROVER, timeout).outcome.status
     vset = api.virtual(task)
@@ -73,7 +77,7 @@ def _fixed(task: Task, ground: list, timeout: float) -> str:
 def real(task: Task, cause: str, timeout: float) -> str:
     """`real`, `not real`, or `open` (a variable, or a call without an answer)."""
     ground = _ground(task, cause)
-    if ground is None or (ground[0].static and not ground[1]):
+    if ground is None:
         return "open"
     status = _fixed(task, [ground], timeout)
     return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
@@ -97,10 +101,10 @@ def told(verdicts: dict[str, str], lifted: dict[str, str], groups) -> list[str]:
 
 
 def _fixable(task: Task, causes: list[str]) -> dict:
-    """The causes that name one ground literal a fix can make so (a negated static atom
-    cannot be added), each with its `_ground` answer."""
+    """The causes that name one ground literal a fix can make so, each with its `_ground`
+    answer (a negated static atom, `not blocked(s2)`, by removing the fact)."""
     found = {c: _ground(task, c) for c in causes}
-    return {c: g for c, g in found.items() if g is not None and not (g[0].static and not g[1])}
+    return {c: g for c, g in found.items() if g is not None}
 
 
 def together(task: Task, causes: list[str], timeout: float) -> str:

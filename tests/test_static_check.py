@@ -178,11 +178,18 @@ BLOCKED_PROBLEM = """(define (problem p) (:domain hop)
 
 def test_atoms_that_hold_at_once_are_never_said_not_to(tmp_path):
     """hop(s1, s2)'s link and road hold, and a negated static atom, blocked(s2), switches
-    it off: its positive static atoms do hold at once, so no "cannot hold at once" is
-    claimed (it was, for link(?a, s2) and road(?a, s2))."""
+    it off: the cause is that blocked(s2) holds. Its positive static atoms do hold at
+    once, so neither "cannot hold at once" (said once, for link(?a, s2) and road(?a, s2))
+    nor "do not hold" (said after that) is claimed; the repair removes the fact."""
     (tmp_path / "domain.pddl").write_text(BLOCKED_DOMAIN)
     (tmp_path / "problem.pddl").write_text(BLOCKED_PROBLEM)
     task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
-    findings = check(task, task.domain.actions, task.problem.goal).findings
-    assert findings and not any(f.together for f in findings)
-    assert "cannot hold at once" not in api.explain(task).text
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert not finding.together and finding.unmet == ()
+    assert [show(a) for a in finding.holding] == ["blocked(s2)"]
+    e = api.explain(task)
+    assert e.status == "static_unmet", e.text
+    assert "cannot be done for any ?a because blocked(s2) holds, yet the goal" in e.text
+    assert "do not hold" not in e.text and "cannot hold at once" not in e.text
+    assert e.static_unmet == ("not blocked(s2)",)
+    assert e.repairs[0].sentence().startswith("Remove blocked(s2) from the initial state")

@@ -168,7 +168,12 @@ def explanation(
     plan = None
     if run.plan is not None:
         plan = tuple(_marked(s, vset) for s in run.plan)
-    unmet = tuple(dict.fromkeys(show(a) for f in run.findings for a in f.unmet))
+    unmet = tuple(
+        dict.fromkeys(
+            [show(a) for f in run.findings for a in f.unmet]
+            + [f"not {show(a)}" for f in run.findings for a in f.holding]
+        )
+    )
     full = _full_lacks(plan or (), vset, task)
     lacks = tuple(g for g, _ in full) + tuple(lifted(list(run.no_action), task.domain))
     lines = _text(run, plan or (), vset, task)
@@ -380,11 +385,18 @@ def _static(run: Run) -> list[str]:
 
 def _why(f: Finding) -> str:
     """`next(n8, ?n1) does not hold`, or, for atoms that each have a match but no one
-    binding of the open variables matches all, `... cannot hold at once`."""
+    binding of the open variables matches all, `... cannot hold at once`; a negated static
+    precondition that blocks where the rest is met, `blocked(s2) holds`."""
+    held = " and ".join(spaced(show(a)) for a in f.holding)
+    held = f"{held} {'holds' if len(f.holding) == 1 else 'hold'}" if held else ""
+    if not f.unmet and held:
+        return held  # a negated static precondition: `not blocked(s2)`
     atoms = " and ".join(spaced(show(a)) for a in f.unmet) or "its static preconditions"
     if f.together:
-        return f"{atoms} cannot hold at once"
-    return f"{atoms} {'does' if len(f.unmet) == 1 else 'do'} not hold"
+        return f"{atoms} cannot hold at once" + (f", and {held}" if held else "")
+    return f"{atoms} {'does' if len(f.unmet) == 1 else 'do'} not hold" + (
+        f", and {held}" if held else ""
+    )
 
 
 def _layout(run: Run) -> list[str]:

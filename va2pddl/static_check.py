@@ -42,6 +42,9 @@ class Finding:
     virtual: bool = False  # the achiever is a virtual action
     open: tuple[str, ...] = ()  # the achiever's parameters that no binding fixes
     together: bool = False  # each unmet atom alone has a match, no binding meets them all
+    # negated static preconditions that hold (facts) where the positive ones are met:
+    # hop(s1, s2)'s `not blocked(s2)`, with link(s1, s2) and road(s1, s2) facts
+    holding: tuple[Atom, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -282,6 +285,7 @@ class _Context:
         """Why `a` has no grounding under theta: the static atoms that no fact matches,
         or, when each alone is met, a few that cannot be met together (_together)."""
         unmet: list[Atom] = []
+        holding: list[Atom] = []
         together = False
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
@@ -289,6 +293,9 @@ class _Context:
             alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
             if not alone and (conflict := self._together(atoms, theta)) is not None:
                 alone, together = conflict, True
+            elif not alone and (held := self._holding(atoms, case, theta)):
+                holding += [x for x in held if x not in holding]
+                continue  # the positive atoms hold at once: none of them is the cause
             unmet += [fill(x, theta) for x in (alone or atoms) if fill(x, theta) not in unmet]
         free = tuple(p for p in a.params if p not in theta)
         return Finding(
@@ -299,7 +306,32 @@ class _Context:
             a.kind != NORMAL,
             free,
             together and len(unmet) > 1,
+            tuple(holding),
         )
+
+    def _holding(self, atoms: list[Atom], case, theta: Binding) -> list[Atom]:
+        """The negated static atoms of a DNF case that hold where its positive `atoms` are
+        met, filled with theta: each one a binding of `atoms` makes a fact. Past
+        CONFLICT_BINDINGS, all of them (one of them holds for each binding: the case has no
+        grounding). None where the positive atoms do not hold at once, or where only
+        va2pddl's own switches (`va_disabled_*`) are negated."""
+        negated = [
+            x.atom
+            for x in case
+            if isinstance(x, Not)
+            and x.atom.pred in self.statics
+            and not x.atom.pred.startswith(DISABLED_PREFIX)
+        ]
+        if not negated or self._met(atoms, theta) is not True:
+            return []
+        found: list[Atom] = []
+        with self.budget(CONFLICT_BINDINGS):
+            try:
+                for b in self._join(atoms, dict(theta)):
+                    found += [x for x in negated if x not in found and self._is_fact(x, b)]
+            except _OutOfBudget:
+                found = negated
+        return [fill(x, theta) for x in found]
 
     def _together(self, atoms: list[Atom], theta: Binding) -> list[Atom] | None:
         """A subset-minimal set of `atoms` that no binding meets at once, each alone being

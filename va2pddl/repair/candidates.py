@@ -197,7 +197,8 @@ def _lack_options(
 
 
 def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
-    """Each finding's unmet static facts, together, then each alone. A variable in them
+    """Each finding's negated static facts that hold, removed; its unmet static facts,
+    together, then each alone. A variable in them
     (`road(?a, market)`: no ?a has a road) is filled with each object that the achiever's
     kinds admit there, the objects the run's plan and goal list name first."""
     out: list[Candidate] = []
@@ -210,12 +211,14 @@ def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
     together = any(f.together for f in run.findings)
     near = (static_join(task), facts_by_predicate(task.problem)) if together else None
     for f in run.findings:
+        # a negated static precondition that holds: the fact removed
+        out += [(Change(REMOVE_FACT, "init", x),) for x in f.holding if not x.variables()]
         if f.together and near:  # one fact that completes the others, before guesses
             out += [(Change(ADD_FACT, "init", x),) for x in _near_misses(f, task, *near)]
         a = actions.get(f.achiever.split("(")[0])
         kinds = param_kinds(a, task) if a is not None and not f.virtual else {}
         free = sorted({v.name for x in f.unmet for v in x.variables()})
-        if any(v not in kinds for v in free):
+        if not f.unmet or any(v not in kinds for v in free):
             continue
         # the unmet atoms' own places say nothing of the kind: no object stands there yet
         own = {(x.pred, i) for x in f.unmet for i, t in enumerate(x.args) if isinstance(t, Var)}
