@@ -193,3 +193,20 @@ def test_atoms_that_hold_at_once_are_never_said_not_to(tmp_path):
     assert "do not hold" not in e.text and "cannot hold at once" not in e.text
     assert e.static_unmet == ("not blocked(s2)",)
     assert e.repairs[0].sentence().startswith("Remove blocked(s2) from the initial state")
+
+
+def test_a_negated_equality_that_blocks_is_told_as_an_equality(tmp_path):
+    """go(?a, s2) needs link(?a, s2) and ?a other than s2: the one link to s2 is a loop,
+    so the equality PDDL's (not (= ?a ?b)) excludes is what blocks, shown as `s2=s2`
+    and not as va2pddl's own `va_equal` predicate."""
+    (tmp_path / "domain.pddl").write_text(
+        BLOCKED_DOMAIN.replace("(road ?a ?b) (not (blocked ?b))", "(not (= ?a ?b))")
+    )
+    (tmp_path / "problem.pddl").write_text(
+        BLOCKED_PROBLEM.replace("(link s1 s2) (road s1 s2) (blocked s2)", "(link s2 s2)")
+    )
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.holding] == ["s2=s2"] and finding.unmet == ()
+    text = api.explain(task).text
+    assert "because s2=s2 holds" in text and "va_equal" not in text

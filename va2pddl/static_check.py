@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 from .dsl.syntax import And, Atom, Const, Not, Var, When, conjuncts, dnf
 from .model import NORMAL, Action, Task, facts_by_predicate
+from .pddl.infer import EQUAL
 from .virtual import DISABLED_PREFIX
 
 Binding = dict[str, str]
@@ -22,6 +23,8 @@ Binding = dict[str, str]
 #: examined is reported as unknown, never as blocked. The largest task at hand, the
 #: 200-room corridor, needs far fewer (see the issue note of issue 9).
 MAX_BINDINGS = 1_000_000
+#: the negated static facts a finding names one by one; more are named with variables
+MAX_HOLDING = 3
 #: join steps for each test of the search for static atoms that cannot hold together; a
 #: test past it keeps its atom (the set stays one that no binding meets, if not minimal)
 CONFLICT_BINDINGS = 20_000
@@ -56,8 +59,11 @@ class Result:
 
 
 def show(atom: Atom) -> str:
-    """An atom with its variables marked: `destin(p0,?f)` means "for no object f"."""
-    args = (f"?{t.name.lstrip('?')}" if isinstance(t, Var) else t.name for t in atom.args)
+    """An atom with its variables marked: `destin(p0,?f)` means "for no object f". PDDL's
+    equality, which the reader makes a static predicate (pddl/infer.EQUAL), as `?x=?y`."""
+    args = [f"?{t.name.lstrip('?')}" if isinstance(t, Var) else t.name for t in atom.args]
+    if atom.pred == EQUAL and len(args) == 2:
+        return f"{args[0]}={args[1]}"
     return f"{atom.pred}({','.join(args)})"
 
 
@@ -311,7 +317,8 @@ class _Context:
 
     def _holding(self, atoms: list[Atom], case, theta: Binding) -> list[Atom]:
         """The negated static atoms of a DNF case that hold where its positive `atoms` are
-        met, filled with theta: each one a binding of `atoms` makes a fact. Past
+        met: the facts themselves where they are at most MAX_HOLDING, else those atoms
+        filled with theta (each one a binding of `atoms` makes a fact). Past
         CONFLICT_BINDINGS, all of them (one of them holds for each binding: the case has no
         grounding). None where the positive atoms do not hold at once, or where only
         va2pddl's own switches (`va_disabled_*`) are negated."""
@@ -325,13 +332,16 @@ class _Context:
         if not negated or self._met(atoms, theta) is not True:
             return []
         found: list[Atom] = []
+        ground: list[Atom] = []  # the facts themselves, where the bindings make few
         with self.budget(CONFLICT_BINDINGS):
             try:
                 for b in self._join(atoms, dict(theta)):
-                    found += [x for x in negated if x not in found and self._is_fact(x, b)]
+                    for x in (x for x in negated if self._is_fact(x, b)):
+                        found += [x] if x not in found else []
+                        ground += [fill(x, b)] if fill(x, b) not in ground else []
             except _OutOfBudget:
-                found = negated
-        return [fill(x, theta) for x in found]
+                return [fill(x, theta) for x in negated]
+        return ground if len(ground) <= MAX_HOLDING else [fill(x, theta) for x in found]
 
     def _together(self, atoms: list[Atom], theta: Binding) -> list[Atom] | None:
         """A subset-minimal set of `atoms` that no binding meets at once, each alone being
