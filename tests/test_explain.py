@@ -122,6 +122,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "ring",
         "reached_alone",
         "static_unmet",
+        "static_findings",
         "missing_fact",
         "unknown_achievers",
         "needed_for",

@@ -144,6 +144,8 @@ def test_atoms_that_each_hold_but_not_at_once_are_named_alone(tmp_path):
     e = api.explain(task)  # no ground jump exists: a lack of action, blocked by the two
     assert e.status == "lack_of_action", e.text
     assert "because link(?A, ?B) and free(?B) cannot hold at once" in e.text
+    (told,) = e.to_dict()["static_findings"]
+    assert told["unmet"] == ["link(?A,?B)", "free(?B)"] and told["together"], told
     # with a link to the free spot the two hold at once, and jump gets in
     path.write_text(JUMP.replace("free(s3).", "free(s3). link(s2, s3)."))
     assert not check(api.load(path), task.domain.actions, task.problem.goal).findings
@@ -192,6 +194,9 @@ def test_atoms_that_hold_at_once_are_never_said_not_to(tmp_path):
     assert "cannot be done for any ?a because blocked(s2) holds, yet the goal" in e.text
     assert "do not hold" not in e.text and "cannot hold at once" not in e.text
     assert e.static_unmet == ("not blocked(s2)",)
+    (told,) = e.to_dict()["static_findings"]
+    assert told["holding"] == ["blocked(s2)"] and told["unmet"] == [] and not told["together"]
+    assert told["achiever"] == "hop(?a,s2)" and told["needed"] == "at(s2)", told
     assert e.repairs[0].sentence().startswith("Remove blocked(s2) from the initial state")
 
 

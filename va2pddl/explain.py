@@ -36,6 +36,7 @@ CAUSE_KEYS = (
     "no_action_for",
     "lacks",
     "static_unmet",
+    "static_findings",
     "missing_fact",
     "repairs",
     "text",
@@ -86,6 +87,7 @@ class Explanation:
     missing: Missing | None = None  # a static fact whose addition gives a plan
     # the literals no action makes so (full steps, then no_action), grouped (lift.py)
     lacks: tuple[Lifted, ...] = ()
+    findings: tuple[Finding, ...] = ()  # stage 3: each blocked achiever (static_check.py)
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -141,6 +143,7 @@ class Explanation:
                 {"literal": shown(g), "ground": [str(m) for m in g.members]} for g in self.lacks
             ],
             "static_unmet": list(self.static_unmet),
+            "static_findings": [_finding(f) for f in self.findings],
             "missing_fact": None
             if self.missing is None
             else {"fact": str(self.missing.fact), "planner": self.missing.planner},
@@ -202,7 +205,23 @@ def explanation(
         reached_alone=None if run.reached_alone is None else show_goal(run.reached_alone),
         missing=run.missing,
         lacks=lacks,
+        findings=run.findings,
     )
+
+
+def _finding(f: Finding) -> dict:
+    """A blocked achiever for the JSON report: what it would make true and for which step,
+    the static atoms that no binding meets (together: each alone has a fact, not all at
+    once) and the negated static atoms that hold where the others are met."""
+    return {
+        "achiever": f.achiever,
+        "needed": f.needed,
+        "needed_by": f.needed_by,
+        "virtual": f.virtual,
+        "unmet": [show(a) for a in f.unmet],
+        "together": f.together,
+        "holding": [show(a) for a in f.holding],
+    }
 
 
 def _repairs(r: Repairs) -> list[str]:
