@@ -20,8 +20,9 @@ try:
     main()
 except SystemExit as e:
     code = e.code
+from va2pddl.engines import deferred  # its stand-in for ConfigSpace is no import of it
 heavy = sorted(m for m in sys.modules if m.split(".")[0] in ("unified_planning", "networkx",
-    "ConfigSpace", "scipy", "pydantic"))
+    "ConfigSpace", "scipy", "pydantic") and (m != "ConfigSpace" or deferred.loaded()))
 print("HEAVY:" + ",".join(heavy), file=sys.stderr)
 """
 
@@ -67,3 +68,29 @@ def test_explain_still_imports_up_and_plans(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert "unified_planning" in r.stderr.rsplit("HEAVY:", 1)[1]
+
+
+def test_a_command_that_plans_loads_no_configspace_yet_ups_use_of_it_works(tmp_path):
+    """UP's engines import ConfigSpace (and it scipy.stats) for one method that no command
+    calls: the CLI defers it (engines/deferred.py), the explanation is the same, and the
+    method still gets a real ConfigurationSpace, which loads it."""
+    args = ["explain", str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")]
+    probe = PROBE + (
+        "from va2pddl.engines import deferred\n"
+        "print('LOADED:' + str(deferred.loaded()), file=sys.stderr)\n"
+        "from unified_planning.engines.engine import Engine\n"
+        "import ConfigSpace\n"
+        "space = Engine.get_configuration_space()\n"
+        "print('USED:' + type(space).__module__ + ' '\n"
+        "    + str(isinstance(space, ConfigSpace.ConfigurationSpace))\n"
+        "    + ' ' + str(deferred.loaded()), file=sys.stderr)\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 0, r.stderr
+    heavy = r.stderr.rsplit("HEAVY:", 1)[1].split("\n", 1)[0].split(",")
+    assert "unified_planning.engines.engine" in heavy and "scipy" not in heavy, heavy
+    assert "LOADED:False" in r.stderr
+    assert "USED:ConfigSpace.configuration_space True True" in r.stderr, r.stderr
+    assert "doorStatus(door12, opened)" in r.stdout, r.stdout

@@ -24,6 +24,7 @@ from .defaults import (
     SHARE_ATOMS,
 )
 from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS
+from .engines.deferred import defer
 from .engines.registry import describe
 from .errors import ExitCode, Va2pddlError
 from .model import FULL, SEMI, features
@@ -668,8 +669,10 @@ def _interrupt(signum, _frame):
 
 def main() -> None:
     """Console entry point. SIGTERM is an interrupt, so that the planner processes (each in
-    its own session) are killed on the way out, not left running."""
+    its own session) are killed on the way out, not left running. ConfigSpace, which UP's
+    engines import and no command uses, is loaded only if used (engines/deferred.py)."""
     signal.signal(signal.SIGTERM, _interrupt)
+    defer()
     app()
 
 
