@@ -94,3 +94,33 @@ def test_a_command_that_plans_loads_no_configspace_yet_ups_use_of_it_works(tmp_p
     assert "LOADED:False" in r.stderr
     assert "USED:ConfigSpace.configuration_space True True" in r.stderr, r.stderr
     assert "doorStatus(door12, opened)" in r.stdout, r.stdout
+
+
+def test_the_bench_worker_loads_no_configspace_either():
+    """`va2pddl bench` runs each task in a worker process; it defers ConfigSpace as the CLI
+    does (`-X importtime` lists every module a process imports)."""
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-X",
+            "importtime",
+            "-m",
+            "va2pddl.bench.worker",
+            "--domain",
+            str(ROOMS / "domain_no_open.va"),
+            "--problem",
+            str(ROOMS / "case1.va"),
+            "--config",
+            "default",
+            "--timeout",
+            "60",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    imported = [line.rsplit("|", 1)[-1].strip() for line in r.stderr.splitlines()]
+    assert "unified_planning.engines.engine" in imported
+    assert not [m for m in imported if m.split(".")[0] in ("ConfigSpace", "scipy")]
+    assert '"status": "lack_of_action"' in r.stdout, r.stdout

@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..orchestrate import REACHABILITY, TRANSLATION
+from ..engines.deferred import defer
 from . import configs
 from .score import causes, groups
 
@@ -31,6 +31,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
     before = time.perf_counter()
     from .. import api  # Python and UP start-up, recorded apart from the run
     from ..errors import Va2pddlError
+    from ..orchestrate import REACHABILITY, TRANSLATION
     from ..repair import Bounds
 
     start = time.perf_counter()
@@ -103,6 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", help="write the JSON here (default: stdout)")
     args = ap.parse_args(argv)
     signal.signal(signal.SIGTERM, _stop)
+    defer()  # as the CLI does: ConfigSpace only where used
     try:
         result = run(args.domain, args.problem, args.config, args.timeout)
     except KeyboardInterrupt:

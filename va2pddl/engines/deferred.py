@@ -8,8 +8,9 @@ start-up (`python -X importtime -m va2pddl explain ...`), for a class va2pddl ne
 `defer()` enters `ConfigSpace` in `sys.modules` as a module whose `ConfigurationSpace` is
 a stand-in: calling it, checking an instance against it, or reading any other name of the
 module loads the real package and answers from it. UP is not changed; it finds the name
-it imports. The CLI calls `defer()` first thing; the Python API does not, so a program
-that imports va2pddl keeps the ConfigSpace it would have had.
+it imports. The CLI and its worker processes (`bench`'s, `serve`'s) call `defer()` first
+thing; the Python API does not, so a program that imports va2pddl keeps the ConfigSpace it
+would have had.
 """
 
 from __future__ import annotations

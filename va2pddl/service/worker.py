@@ -63,6 +63,9 @@ def answer(request: dict) -> dict:
 
 def main() -> None:
     signal.signal(signal.SIGTERM, _stop)
+    from ..engines.deferred import defer
+
+    defer()  # as the CLI does: ConfigSpace only where used
     from .. import api  # noqa: F401  warm: UP's engines load before the request comes
 
     request = json.loads(sys.stdin.read() or "{}")
