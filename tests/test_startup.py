@@ -124,3 +124,23 @@ def test_the_bench_worker_loads_no_configspace_either():
     assert "unified_planning.engines.engine" in imported
     assert not [m for m in imported if m.split(".")[0] in ("ConfigSpace", "scipy")]
     assert '"status": "lack_of_action"' in r.stdout, r.stdout
+
+
+def test_the_deferred_configspace_answers_as_the_real_one():
+    """Before its first use the stand-in is not loaded; a name of the package (its
+    version) loads it and gives the real package's answer, and `import ConfigSpace` is
+    then the real package."""
+    probe = (
+        "import sys\n"
+        "from va2pddl.engines import deferred\n"
+        "assert deferred.defer() and not deferred.loaded()\n"
+        "import ConfigSpace\n"
+        "told = ConfigSpace.__version__\n"
+        "assert deferred.loaded() and not deferred.defer()\n"
+        "import ConfigSpace as again\n"
+        "assert again is sys.modules['ConfigSpace'] and again is not ConfigSpace\n"
+        "assert told == again.__version__ and told[0].isdigit(), told\n"
+        "print('OK')\n"
+    )
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and r.stdout.strip() == "OK", r.stderr

@@ -57,14 +57,12 @@ def real() -> types.ModuleType:
 
 
 class _Deferred(types.ModuleType):
-    """ConfigSpace before its first use: a name of the package (but ConfigurationSpace)
-    is read from the real one. A module attribute that it lacks (what `inspect` asks of
-    every module in sys.modules, as UP's engine factory does when it starts) does not
-    load it."""
+    """ConfigSpace before its first use: any name of the package but ConfigurationSpace
+    (`__version__` too) is read from the real one. `__file__` and `__path__` are its own
+    (see defer), so `inspect`, which asks every module in sys.modules for `__file__` (UP's
+    engine factory calls `inspect.stack()` when it starts), does not load it."""
 
     def __getattr__(self, name: str) -> Any:
-        if name.startswith("__") and name.endswith("__"):
-            raise AttributeError(name)
         return getattr(real(), name)
 
 
