@@ -144,3 +144,30 @@ def test_the_deferred_configspace_answers_as_the_real_one():
     )
     r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and r.stdout.strip() == "OK", r.stderr
+
+
+def test_once_ups_engines_are_in_configspace_is_imported_as_ever():
+    """After UP's engines bound the stand-in, it leaves sys.modules (deferred.settle): a
+    submodule imported first, a pickled space and threads that make spaces at once all
+    get the real package, one copy of it."""
+    probe = (
+        "import pickle, sys, threading\n"
+        "from va2pddl.engines import deferred\n"
+        "assert deferred.defer()\n"
+        "import va2pddl.engines.solve\n"
+        "assert 'ConfigSpace' not in sys.modules and not deferred.loaded()\n"
+        "from ConfigSpace.configuration_space import ConfigurationSpace as C\n"
+        "import ConfigSpace\n"
+        "assert C is ConfigSpace.ConfigurationSpace and deferred.loaded()\n"
+        "space = pickle.loads(pickle.dumps(C({'a': [1, 2]})))\n"
+        "assert isinstance(space, C) and list(space) == ['a'], space\n"
+        "from unified_planning.engines.engine import Engine\n"
+        "made = []\n"
+        "ts = [threading.Thread(target=lambda: made.append(Engine.get_configuration_space()))\n"
+        "      for _ in range(4)]\n"
+        "[t.start() for t in ts]; [t.join() for t in ts]\n"
+        "assert len(made) == 4 and all(type(m) is C for m in made), made\n"
+        "print('OK')\n"
+    )
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and r.stdout.strip() == "OK", r.stderr

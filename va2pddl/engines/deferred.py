@@ -7,10 +7,13 @@ start-up (`python -X importtime -m va2pddl explain ...`), for a class va2pddl ne
 
 `defer()` enters `ConfigSpace` in `sys.modules` as a module whose `ConfigurationSpace` is
 a stand-in: calling it, checking an instance against it, or reading any other name of the
-module loads the real package and answers from it. UP is not changed; it finds the name
-it imports. The CLI and its worker processes (`bench`'s, `serve`'s) call `defer()` first
-thing; the Python API does not, so a program that imports va2pddl keeps the ConfigSpace it
-would have had.
+module loads the real package and answers from it. Once UP's engine module has bound the
+stand-in, `settle()` takes it out of `sys.modules` again (engines/solve.py and sas.py call
+it after their UP imports, before any engine plugin is loaded), so that every later import
+of ConfigSpace or of one of its submodules is the real package's own; only UP's
+`engine.ConfigurationSpace` stays the stand-in. UP is not changed. The CLI and its worker
+processes (`bench`'s, `serve`'s) call `defer()` first thing; the Python API does not, so a
+program that imports va2pddl keeps the ConfigSpace it would have had.
 """
 
 from __future__ import annotations
@@ -18,16 +21,19 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import sys
+import threading
 import types
 from typing import Any
 
 NAME = "ConfigSpace"
+ENGINE = "unified_planning.engines.engine"  # the UP module that imports it
+_lock = threading.Lock()
 
 
 def defer() -> bool:
     """Enter the deferred ConfigSpace, unless it is loaded (or UP's engines are), or is
     not installed. True where it was entered."""
-    if NAME in sys.modules or "unified_planning.engines.engine" in sys.modules:
+    if NAME in sys.modules or ENGINE in sys.modules:
         return False
     spec = importlib.util.find_spec(NAME)
     if spec is None or spec.submodule_search_locations is None:
@@ -42,18 +48,28 @@ def defer() -> bool:
     return True
 
 
+def settle() -> None:
+    """Take the stand-in out of sys.modules once UP's engine module has bound it: from
+    here on `import ConfigSpace` (or `import ConfigSpace.api`) is the real import. A
+    submodule imported through the stand-in would run without the package's __init__."""
+    with _lock:
+        if ENGINE in sys.modules and isinstance(sys.modules.get(NAME), _Deferred):
+            del sys.modules[NAME]
+
+
 def loaded() -> bool:
     """Whether the real ConfigSpace is loaded."""
-    return NAME in sys.modules and not isinstance(sys.modules[NAME], _Deferred)
+    module = sys.modules.get(NAME)
+    return module is not None and not isinstance(module, _Deferred)
 
 
 def real() -> types.ModuleType:
-    """The real ConfigSpace, loaded now where it is not yet."""
-    module = sys.modules.get(NAME)
-    if isinstance(module, _Deferred):
-        del sys.modules[NAME]
-        module = importlib.import_module(NAME)
-    return module if module is not None else importlib.import_module(NAME)
+    """The real ConfigSpace, loaded now where it is not yet (by one thread; the others
+    wait on the import's own lock)."""
+    with _lock:
+        if isinstance(sys.modules.get(NAME), _Deferred):
+            del sys.modules[NAME]
+    return importlib.import_module(NAME)
 
 
 class _Deferred(types.ModuleType):

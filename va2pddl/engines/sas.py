@@ -33,9 +33,12 @@ from unified_planning.io import PDDLWriter
 from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 
+from . import deferred
 from .outcome import Outcome
 from .registry import Planner
 from .up_inside import kill_group
+
+deferred.settle()  # UP's engines are imported: ConfigSpace is the real one from here on
 
 #: the translator option that keeps every variable, whatever the goal it is translated with
 KEEP_VARIABLES = "--keep-unimportant-variables"

@@ -14,9 +14,11 @@ from unified_planning.model import Problem
 
 from ..errors import PlannerChoiceError
 from ..pddl.build import SparseProblem, environment
-from . import up_inside
+from . import deferred, up_inside
 from .outcome import Outcome, Step
 from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of
+
+deferred.settle()  # UP's engines are imported: ConfigSpace is the real one from here on
 
 _UP_KIND = {
     "action_costs": "has_actions_cost",
