@@ -215,3 +215,51 @@ def test_a_negated_equality_that_blocks_is_told_as_an_equality(tmp_path):
     assert [show(a) for a in finding.holding] == ["s2=s2"] and finding.unmet == ()
     text = api.explain(task).text
     assert "because s2=s2 holds" in text and "va_equal" not in text
+
+
+def test_a_disjunction_is_never_told_as_atoms_that_cannot_hold_at_once(tmp_path):
+    """jump's precondition has two cases: link with free (each has a fact, not at once)
+    or gate(?A) (no fact at all). Told as one list, "cannot hold at once" would say that
+    gate has a fact: it is not claimed; one case alone keeps the claim (above)."""
+    path = tmp_path / "task.va"
+    path.write_text(
+        JUMP.replace("static { ", "static { gate(S). ").replace(
+            "link(A, B) & free(B).", "((link(A, B) & free(B)) | gate(A))."
+        )
+    )
+    task = api.load(path)
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.unmet] == ["link(?A,?B)", "free(?B)", "gate(?A)"]
+    assert not finding.together
+    assert "cannot hold at once" not in api.explain(task).text
+
+
+def test_past_the_binding_bound_only_negated_atoms_that_some_fact_matches_are_named(
+    tmp_path, monkeypatch
+):
+    """hop(?a, s0) from any of six places, each blocked(?a): past the bound of bindings
+    the check cannot see them all, and names the negated atoms that a fact matches,
+    blocked(?a), never closed(?a), which has no fact (each binding is blocked by one of
+    them, not by all)."""
+    import va2pddl.static_check as sc
+
+    (tmp_path / "domain.pddl").write_text(
+        """(define (domain hop)
+  (:requirements :negative-preconditions)
+  (:predicates (link ?a ?b) (blocked ?b) (closed ?b) (at ?b))
+  (:action hop :parameters (?a ?b)
+    :precondition (and (link ?a ?b) (not (blocked ?a)) (not (closed ?a)))
+    :effect (and (at ?b))))"""
+    )
+    places = [f"s{i}" for i in range(1, 7)]
+    facts = " ".join(f"(link {p} s0) (blocked {p})" for p in places)
+    (tmp_path / "problem.pddl").write_text(
+        f"(define (problem p) (:domain hop) (:objects s0 {' '.join(places)})"
+        f" (:init {facts}) (:goal (at s0)))"
+    )
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.holding] == ["blocked(?a)"]  # more than MAX_HOLDING
+    monkeypatch.setattr(sc, "CONFLICT_BINDINGS", 3)
+    (finding,) = check(task, task.domain.actions, task.problem.goal).findings
+    assert [show(a) for a in finding.holding] == ["blocked(?a)"], finding

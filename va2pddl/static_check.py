@@ -292,16 +292,19 @@ class _Context:
         or, when each alone is met, a few that cannot be met together (_together)."""
         unmet: list[Atom] = []
         holding: list[Atom] = []
-        together = False
+        together: list[bool] = []  # per case that adds unmet atoms: met alone, not at once
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             # one atom at a time, through the index: cheap, and no part of the budget
             alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
             if not alone and (conflict := self._together(atoms, theta)) is not None:
-                alone, together = conflict, True
+                alone = conflict
+                together.append(True)
             elif not alone and (held := self._holding(atoms, case, theta)):
                 holding += [x for x in held if x not in holding]
                 continue  # the positive atoms hold at once: none of them is the cause
+            else:
+                together.append(False)
             unmet += [fill(x, theta) for x in (alone or atoms) if fill(x, theta) not in unmet]
         free = tuple(p for p in a.params if p not in theta)
         return Finding(
@@ -311,7 +314,9 @@ class _Context:
             needed_by,
             a.kind != NORMAL,
             free,
-            together and len(unmet) > 1,
+            # a disjunction's cases are told as one list: "cannot hold at once" only where
+            # every case that adds to it is such a set
+            all(together) and len(together) == 1 and len(unmet) > 1,
             tuple(holding),
         )
 
@@ -319,9 +324,9 @@ class _Context:
         """The negated static atoms of a DNF case that hold where its positive `atoms` are
         met: the facts themselves where they are at most MAX_HOLDING, else those atoms
         filled with theta (each one a binding of `atoms` makes a fact). Past
-        CONFLICT_BINDINGS, all of them (one of them holds for each binding: the case has no
-        grounding). None where the positive atoms do not hold at once, or where only
-        va2pddl's own switches (`va_disabled_*`) are negated."""
+        CONFLICT_BINDINGS, those that some fact matches (one of them holds for each
+        binding: the case has no grounding). None where the positive atoms do not hold at
+        once, or where only va2pddl's own switches (`va_disabled_*`) are negated."""
         negated = [
             x.atom
             for x in case
@@ -340,8 +345,14 @@ class _Context:
                         found += [x] if x not in found else []
                         ground += [fill(x, b)] if fill(x, b) not in ground else []
             except _OutOfBudget:
-                return [fill(x, theta) for x in negated]
+                # not every binding was seen: those that some fact matches, one of which
+                # holds for each binding (the case has no grounding)
+                return [fill(x, theta) for x in negated if self._has_match(x, theta)]
         return ground if len(ground) <= MAX_HOLDING else [fill(x, theta) for x in found]
+
+    def _has_match(self, atom: Atom, theta: Binding) -> bool:
+        """Whether some fact matches `atom` under theta (one atom, through the index)."""
+        return next(self._join([atom], dict(theta), False), None) is not None
 
     def _together(self, atoms: list[Atom], theta: Binding) -> list[Atom] | None:
         """A subset-minimal set of `atoms` that no binding meets at once, each alone being
