@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from . import static_check
 from .dsl.syntax import Atom, Not, Var, atom_of
 from .model import Domain
 
@@ -60,15 +61,13 @@ def _lift(members: list[Literal], params: tuple[str, ...]) -> Lifted:
 
 
 def shown(g: Lifted) -> str:
-    """`in(?p,t0)`, `not at(?x,?y)`: the literal, a variable marked `?`."""
-    return atom_text(g) if isinstance(g.literal, Atom) else f"not {atom_text(g)}"
+    """`in(?p,t0)`, `not at(?x,?y)`: the literal, a variable marked `?` (static_check)."""
+    return static_check.shown(g.literal)
 
 
 def atom_text(g: Lifted) -> str:
-    """`in(?p,t0)`, a variable marked `?` as static_check.show marks it."""
-    atom = atom_of(g.literal)
-    args = ",".join(f"?{t.name}" if isinstance(t, Var) else str(t) for t in atom.args)
-    return f"{atom.pred}({args})"
+    """`in(?p,t0)`: its atom, as static_check.show marks a variable."""
+    return static_check.show(atom_of(g.literal))
 
 
 def values_text(g: Lifted) -> str:

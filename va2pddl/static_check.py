@@ -296,7 +296,7 @@ class _Context:
         for case in dnf(_precondition_with_conditions(a)):
             atoms = [x for x in case if isinstance(x, Atom) and x.pred in self.statics]
             # one atom at a time, through the index: cheap, and no part of the budget
-            alone = [x for x in atoms if next(self._join([x], dict(theta), False), None) is None]
+            alone = [x for x in atoms if not self._has_match(x, theta)]
             if not alone and (conflict := self._together(atoms, theta)) is not None:
                 alone = conflict
                 together.append(True)
@@ -315,8 +315,8 @@ class _Context:
             a.kind != NORMAL,
             free,
             # a disjunction's cases are told as one list: "cannot hold at once" only where
-            # every case that adds to it is such a set
-            all(together) and len(together) == 1 and len(unmet) > 1,
+            # one case adds to it, and its atoms are such a set
+            together == [True] and len(unmet) > 1,
             tuple(holding),
         )
 
