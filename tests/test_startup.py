@@ -142,8 +142,7 @@ def test_the_deferred_configspace_answers_as_the_real_one():
         "assert told == again.__version__ and told[0].isdigit(), told\n"
         "print('OK')\n"
     )
-    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0 and r.stdout.strip() == "OK", r.stderr
+    _prints_ok(probe)
 
 
 def test_once_ups_engines_are_in_configspace_is_imported_as_ever():
@@ -169,5 +168,10 @@ def test_once_ups_engines_are_in_configspace_is_imported_as_ever():
         "assert len(made) == 4 and all(type(m) is C for m in made), made\n"
         "print('OK')\n"
     )
+    _prints_ok(probe)
+
+
+def _prints_ok(probe: str) -> None:
+    """The probe, run in a fresh interpreter, passes its asserts and prints OK."""
     r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and r.stdout.strip() == "OK", r.stderr
