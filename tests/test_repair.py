@@ -5,6 +5,8 @@ each repair checked again by another planner on the PDDL that --repair-out write
 from __future__ import annotations
 
 import json
+import threading
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -313,6 +315,54 @@ class Script:
 def _layout_run(task):
     ring = ((_atom("carry", "Ball1", "left"),), (_atom("carry", "Ball1", "right"),))
     return Run("layout", 2, "test", ring=ring, goal_list=(task.problem.goal,))
+
+
+class Slow(Script):
+    """Script's answers after `seconds`, counting the checks that run at once."""
+
+    def __init__(self, good, seconds=0.2):
+        super().__init__(good)
+        self.seconds, self.now, self.most = seconds, 0, 0
+        self.lock = threading.Lock()
+
+    def __call__(self, problem, planner, timeout):
+        with self.lock:
+            self.now += 1
+            self.most = max(self.most, self.now)
+        time.sleep(self.seconds)
+        try:
+            return super().__call__(problem, planner, timeout)
+        finally:
+            with self.lock:
+                self.now -= 1
+
+
+def test_two_checks_run_side_by_side_and_find_what_one_at_a_time_finds():
+    task = api.load(*NO_BALL)
+    vset, run = _vset(task), _layout_run(task)
+    seen = {}
+    for jobs in (1, 2):
+        solver = Slow({"carry(Ball1, left)", "carry(Ball1, right)"})
+        r = search(run, task, vset, solver, PLANNERS["fast-downward"], Bounds(jobs=jobs))
+        seen[jobs] = ([describe(x.changes) for x in r.found], r.cut, r.tried, solver.most)
+    assert seen[1][:3] == seen[2][:3] and len(seen[1][0]) == 2
+    assert (seen[1][3], seen[2][3]) == (1, 2)
+    # a race of two planner processes is checked one at a time
+    solver = Slow({"carry(Ball1, left)"}, seconds=0.05)
+    search(run, task, vset, solver, PLANNERS["greedy+symk"], Bounds(jobs=2))
+    assert solver.most == 1
+
+
+def test_a_check_made_beside_the_last_wanted_repair_counts_but_adds_nothing():
+    """With one repair wanted, the check started beside the one that gives it is a call
+    made (tried), and its repair is not taken: the search one at a time never made it."""
+    task = api.load(*NO_BALL)
+    vset, run = _vset(task), _layout_run(task)
+    good = {"carry(Ball1, left)", "carry(Ball1, right)"}
+    one = search(run, task, vset, Script(good), PLANNERS["fast-downward"], Bounds(want=1, jobs=1))
+    two = search(run, task, vset, Slow(good), PLANNERS["fast-downward"], Bounds(want=1, jobs=2))
+    assert [describe(x.changes) for x in two.found] == [describe(x.changes) for x in one.found]
+    assert len(two.found) == 1 and (one.tried, two.tried) == (1, 2)
 
 
 def test_a_goal_fact_ranks_after_another_fact_even_with_a_shorter_plan():

@@ -19,6 +19,7 @@ from .defaults import (
     MAX_CHECKS,
     MAX_REPAIR_CALLS,
     REPAIR_CALL_SECONDS,
+    REPAIR_JOBS,
     REPAIR_SECONDS,
     SATISFICING,
     SHARE_ATOMS,
@@ -383,6 +384,15 @@ def explain_cmd(
         float,
         typer.Option("--repair-call-time", min=0.1, help="Seconds one repair check may take."),
     ] = REPAIR_CALL_SECONDS,
+    repair_jobs: Annotated[
+        int,
+        typer.Option(
+            "--repair-jobs",
+            min=1,
+            help="Repair checks run side by side (one planner process each; the default "
+            "is one a core, two at most).",
+        ),
+    ] = REPAIR_JOBS,
     repair_out: Annotated[
         Path | None,
         typer.Option(
@@ -431,7 +441,9 @@ def explain_cmd(
                 max_checks=max_checks,
                 goal_subset=goal_subset,
                 ground_kinds=ground_kinds,
-                repair=Bounds(repairs, repair_time, call_seconds=repair_call_time),
+                repair=Bounds(
+                    repairs, repair_time, call_seconds=repair_call_time, jobs=repair_jobs
+                ),
                 alternatives=max_causes if all_causes else 1,
             )
         if repair_out is not None and e.repairs:

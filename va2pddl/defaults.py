@@ -1,6 +1,8 @@
 """The default bounds and modes of a run, for the library and the command line alike (kept
 apart from the modules that plan, so that the CLI can read them without importing UP)."""
 
+import os
+
 #: how `explain` runs the stages (see api.explain's docstring)
 MODES = ("fast", "naive")
 DEFAULT_MODE = "fast"
@@ -32,4 +34,6 @@ FACTS_SECONDS = 5.0
 MAX_REPAIR_CALLS = 8
 REPAIR_SECONDS = 60.0
 REPAIR_CALL_SECONDS = 10.0
+#: repair checks side by side: the verifier is one planner process, so one a core, two at most
+REPAIR_JOBS = min(2, os.cpu_count() or 1)
 WANTED = 3

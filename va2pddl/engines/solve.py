@@ -114,6 +114,22 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
 #: inside their planner processes
 _UP_LOCK = threading.Lock()
 
+#: the engines whose planner runs now, in any thread (kill_running)
+_RUNNING: set = set()
+
+
+def up_turn() -> threading.Lock:
+    """The turn at UP's shared expressions, for code that builds UP objects while calls run
+    in other threads (`with up_turn(): ...`; not reentrant: never held around a call)."""
+    return _UP_LOCK
+
+
+def kill_running() -> None:
+    """Kill the planner of every call that runs now, in any thread (an interrupt of the
+    thread that waits for them)."""
+    for engine in list(_RUNNING):
+        up_inside.kill(engine)
+
 
 def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) -> Outcome:
     """The members side by side, one thread and planner process each. The first member's
@@ -221,11 +237,14 @@ def _solve_once(
             up_inside.private_sas_file(engine)
             up_inside.take_turns(engine, turn.give, turn.take)
             started(p.name, engine)
+            _RUNNING.add(engine)
             try:
                 result = engine.solve(problem, timeout=timeout)
             except BaseException:
                 up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
                 raise
+            finally:
+                _RUNNING.discard(engine)
             seconds = time.perf_counter() - start
             in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
             log = "\n".join(m.message for m in result.log_messages or ())

@@ -12,14 +12,23 @@ stops it: `max_calls` planner calls, or `seconds` in all (each call at most
 from __future__ import annotations
 
 import time
+from collections import deque
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 from unified_planning.exceptions import UPException
 
-from ..defaults import MAX_REPAIR_CALLS, REPAIR_CALL_SECONDS, REPAIR_SECONDS, WANTED
+from ..defaults import (
+    MAX_REPAIR_CALLS,
+    REPAIR_CALL_SECONDS,
+    REPAIR_JOBS,
+    REPAIR_SECONDS,
+    WANTED,
+)
 from ..dsl.syntax import Atom, Not
 from ..engines import Outcome, Planner
+from ..engines.solve import kill_running, up_turn
 from ..errors import Va2pddlError
 from ..model import Task
 from ..orchestrate import Call, Run, Solver
@@ -79,6 +88,7 @@ class Bounds:
     seconds: float = REPAIR_SECONDS
     want: int = WANTED
     call_seconds: float = REPAIR_CALL_SECONDS
+    jobs: int = REPAIR_JOBS  # checks side by side (a planner of one process each)
 
 
 DEFAULT_BOUNDS = Bounds()
@@ -121,30 +131,83 @@ def search(
     # calls kept for the fallbacks, should the main candidates give no repair
     spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
     skipped = 0  # main candidates passed over to leave the fallbacks their calls
-    for i, cand in enumerate(cands):
-        if len(found) >= bounds.want or (found and i >= len(main)):
-            break
-        if any(set(r.changes) <= set(cand) for r in found):
-            continue  # a repair with a part of these changes works already
-        left = max(bounds.seconds - (time.perf_counter() - start), 0.0)
-        if len(calls) >= bounds.max_calls or left <= 0:
-            cut = (
-                f"{len(calls)} repair calls made (--repairs)"
-                if len(calls) >= bounds.max_calls
-                else f"the repair time of {bounds.seconds:.1f} s ran out (--repair-time, or "
-                "what --timeout left)"
-            )
-            cut += f"; {len(cands) - i + skipped} candidates untried"
-            break
-        if spare and not found and i < len(main) and len(calls) >= bounds.max_calls - spare:
-            skipped += 1
-            continue
-        limit = min(left, bounds.call_seconds)
-        repair, call = _verify(task, goal, cand, solver, planner, limit, progress)
-        if call is not None:
+    made = 0  # checks started
+    width = max(1, bounds.jobs if not planner.members else 1)
+    running: deque[tuple[int, Candidate, Future]] = deque()
+
+    def enough(i: int) -> bool:
+        """Enough repairs, or a fallback after a repair: no check from candidate i on."""
+        return len(found) >= bounds.want or (bool(found) and i >= len(main))
+
+    def covered(cand: Candidate) -> bool:
+        """A repair with a part of these changes works already."""
+        return any(set(r.changes) <= set(cand) for r in found)
+
+    def settle() -> None:
+        """The oldest running check's answer, taken as the sequential search would: a
+        check started beside one that then gave a repair counts as a call, and its repair
+        is dropped where the sequential search would not have checked it."""
+        i, cand, future = running.popleft()
+        repair, call, lines = future.result()
+        for line in lines:
+            progress(line)
+        nonlocal made
+        if call is None:
+            made -= 1  # not tried after all: the goal holds at the start with it
+        else:
             calls.append(call)
-        if repair is not None:
+        if repair is not None and not (enough(i) or covered(cand)):
             found.append(repair)
+
+    pool = ThreadPoolExecutor(width) if width > 1 else None
+    try:
+        i = 0
+        while i < len(cands):
+            cand = cands[i]
+            if enough(i):
+                break
+            if covered(cand):
+                i += 1
+                continue
+            left = max(bounds.seconds - (time.perf_counter() - start), 0.0)
+            if made >= bounds.max_calls or left <= 0:
+                if running:  # a running check may yet end the search: wait for it
+                    settle()
+                    continue
+                cut = (
+                    f"{made} repair calls made (--repairs)"
+                    if made >= bounds.max_calls
+                    else f"the repair time of {bounds.seconds:.1f} s ran out (--repair-time, or "
+                    "what --timeout left)"
+                )
+                cut += f"; {len(cands) - i + skipped} candidates untried"
+                break
+            if spare and not found and i < len(main) and made >= bounds.max_calls - spare:
+                if running:  # only where no running check gives a repair
+                    settle()
+                    continue
+                skipped += 1
+                i += 1
+                continue
+            if len(running) >= width:
+                settle()
+                continue
+            limit = min(left, bounds.call_seconds)
+            args = (task, goal, cand, solver, planner, limit)
+            if pool is None:
+                running.append((i, cand, _done(_verify(*args))))
+            else:
+                running.append((i, cand, pool.submit(_verify, *args)))
+            made += 1
+            i += 1
+        while running:
+            settle()
+    except BaseException:
+        kill_running()  # the checks of other threads must not outlive an interrupt
+        raise
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
     # a goal fact put at the start last at equal rank: its plan is shorter for that alone
@@ -161,24 +224,26 @@ def _verify(
     solver: Solver,
     planner: Planner,
     limit: float,
-    progress,
-) -> tuple[Repair | None, Call | None]:
-    """The repair, if the planner's plan shows one, and the call (None: none was made,
-    since the change makes the goal hold at the start: a plan of no steps, no repair)."""
+) -> tuple[Repair | None, Call | None, list[str]]:
+    """The repair, if the planner's plan shows one, the call (None: none was made, since
+    the change makes the goal hold at the start: a plan of no steps, no repair), and the
+    progress lines of the check. It may run beside another check: the UP problem is built
+    in its turn at UP's shared expressions (engines.solve.up_turn)."""
     what = describe(cand)
-    progress(f"  repair: {what}")
+    lines = [f"  repair: {what}"]
     states = any(c.kind == "remove_goal" or _states(goal, c) for c in cand)
     try:
-        fixed = apply(task, cand)
-        if states and _holds_at_start(fixed):
-            progress("  -> not tried: with it the goal holds at the start")
-            return None, None
-        problem = to_up(fixed)
+        with up_turn():
+            fixed = apply(task, cand)
+            if states and _holds_at_start(fixed):
+                lines.append("  -> not tried: with it the goal holds at the start")
+                return None, None, lines
+            problem = to_up(fixed)
     except (Va2pddlError, UPException) as e:  # a change the PDDL cannot carry: no repair
         o = Outcome("error", planner.name, reason=str(e))
     else:
         o = solver(problem, planner, limit)
-    progress(f"  -> {o.status} in {o.seconds:.2f} s")
+    lines.append(f"  -> {o.status} in {o.seconds:.2f} s")
     call = Call(
         0,
         what,
@@ -189,10 +254,17 @@ def _verify(
         "repair",
     )
     if o.status != "solved" or o.plan is None:
-        return None, call
+        return None, call, lines
     if not o.plan and states:
-        return None, call  # the goal holds at the start because of the change: no cause
-    return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call
+        return None, call, lines  # the goal holds at the start because of the change
+    return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call, lines
+
+
+def _done(value) -> Future:
+    """A check made in this thread, as a finished future."""
+    f: Future = Future()
+    f.set_result(value)
+    return f
 
 
 def _holds_at_start(task: Task) -> bool:

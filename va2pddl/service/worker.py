@@ -49,7 +49,8 @@ def answer(request: dict) -> dict:
                 timeout=options.get("timeout"),
                 call_timeout=options.get("call_timeout"),
                 mode=options.get("mode", "fast"),
-                repair=Bounds(options.get("repairs", 0)),
+                # one worker a slot, one planner process a core: the checks one at a time
+                repair=Bounds(options.get("repairs", 0), jobs=1),
             )
         except Va2pddlError as err:
             return {"ok": False, "error": str(err)}
