@@ -111,6 +111,50 @@ def test_a_missing_drop_is_first_answered_by_the_action_that_undoes_pick():
     }
 
 
+def test_an_action_that_only_deletes_gets_the_lacking_effect_first(tmp_path):
+    """drop without its add effects only deletes carry: the lost `at` is first its own,
+    and its repair ranks first among those of one change, its longer plan notwithstanding."""
+    text = (GRIPPER / "domain.pddl").read_text()
+    text = text.replace("(and (at ?b ?r) (free ?g) (not (carry ?b ?g)))", "(not (carry ?b ?g))")
+    assert "(not (carry ?b ?g))))" in text
+    (tmp_path / "domain.pddl").write_text(text)
+    task = api.load(tmp_path / "domain.pddl", GRIPPER / "problem.pddl")
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB")])
+    (first,) = candidates(run, task, vset)[0]
+    assert (first.kind, first.where) == ("add_effect", "drop")
+
+    def longer_for_drop(problem, planner, timeout):
+        drop = next(a for a in problem.actions if a.name == "drop")
+        n = 9 if any("at" in str(e.fluent) for e in drop.effects) else 3
+        return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),) * n)
+
+    r = search(run, task, vset, longer_for_drop, PLANNERS["fast-downward"])
+    assert len(r.found) > 1 and r.found[0].changes == (first,)
+    assert r.found[0].plan_length > r.found[1].plan_length
+
+
+def test_the_fallbacks_are_tried_after_a_main_repair_and_rank_after_it():
+    """gripper without drop: where only undo_pick (main) and the fallback make_at give a
+    plan, both are repairs, the main one first, its longer plan notwithstanding."""
+    task = api.load(*NO_DROP)
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB")])
+    main, fallbacks = tiers(run, task, vset)
+    undo = next(c for c in main if c[0].where == "undo_pick")
+    make = next(c for c in fallbacks if c[0].where == "make_at")
+
+    def only(problem, planner, timeout):
+        names = {a.name for a in problem.actions}
+        n = 7 if "undo_pick" in names else 2 if "make_at" in names else 0
+        if n == 0:
+            return Outcome("unsolvable", planner.name)
+        return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),) * n)
+
+    r = search(run, task, vset, only, PLANNERS["fast-downward"], Bounds(40))
+    assert [x.changes for x in r.found] == [undo, make]
+
+
 def test_a_literal_no_action_makes_false_is_answered_by_deletes_and_a_removed_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)

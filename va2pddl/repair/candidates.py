@@ -4,7 +4,8 @@ Each candidate is a tuple of Changes, meant to answer every cause of the run at 
 facts of va2pddl/peers.py and the fallbacks answer one); none is a repair until a planner has
 found a plan with it (search.py). Where they come from:
 - a lack of action (a full virtual step, or stage 3's `no_action_for`), for each predicate
-  and polarity: the literal as an effect of an action that deletes more atoms of its
+  and polarity: the literal as an effect of an action that only deletes (schema.idle),
+  then of an action that deletes more atoms of its
   predicate than it adds (schema.unbalanced: a move that arrives nowhere), an action that
   undoes one making the opposite literal, the literal as an effect of any other action
   whose parameters can carry its arguments (then with one new
@@ -20,7 +21,8 @@ found a plan with it (search.py). Where they come from:
 - any cause: initial facts that an object the explanation names lacks where its peers
   have them (va2pddl/peers.py: a node that is no `place`, a truck that is nowhere);
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
-Fallbacks, tried only where no main candidate gave a plan: where a static precondition is
+Fallbacks, tried after the main candidates while fewer than the wanted repairs are found
+(search.py): where a static precondition is
 unmet, an action that undoes one making the opposite of a literal out of reach (the
 subgoal, and its achievers' needs); for each predicate that a layout or the literals out
 of reach need true, the deleted atom that an unbalanced action leaves unpaired, put back
@@ -46,7 +48,7 @@ from ..peers import mirrored, missing_facts, odd
 from ..static_check import Finding, fill, static_join
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
-from .schema import effects, fits, new_action, param_kinds, roles, unbalanced, undoing
+from .schema import effects, fits, idle, new_action, param_kinds, roles, unbalanced, undoing
 
 Literal = Atom | Not
 Candidate = tuple[Change, ...]
@@ -187,9 +189,11 @@ def _lack_options(
     lit = group[0]
     moves = {c.where for c in unbalanced(task, atom_of(lit).pred)} if isinstance(lit, Atom) else ()
     made = effects(task, steps, lit)
-    out: list[Candidate] = [(c,) for c in made if c.where in moves]
+    lazy = idle(task)  # an action that only deletes first
+    out: list[Candidate] = [(c,) for c in made if c.where in lazy]
+    out += [(c,) for c in made if c.where in moves and c.where not in lazy]
     out += [(c,) for c in undoing(task, lit)]
-    out += [(c,) for c in made if c.where not in moves]
+    out += [(c,) for c in made if c.where not in moves and c.where not in lazy]
     facts = tuple(_init_changes(group, init, goal))
     if facts:
         out.append(facts)

@@ -226,6 +226,15 @@ def _names(task: Task) -> tuple[str, ...]:
     return tuple(a.name for a in task.domain.actions)
 
 
+def idle(task: Task) -> frozenset[str]:
+    """The actions that only delete: they make no progress towards any goal, so an author
+    rarely writes one, and a lost add effect is likely its own (movie's rewind-movie
+    without movie-rewound). Their effects are tried, and ranked, first."""
+    return frozenset(
+        a.name for a in task.domain.actions if not any(pos for _a, pos in a.literal_effects())
+    )
+
+
 def unbalanced(task: Task, pred: str) -> list[Change]:
     """Where an action deletes more atoms of `pred` than it adds (a move that leaves a place
     and arrives nowhere), where some action adds `pred` too: each deleted atom that no

@@ -3,8 +3,10 @@
 A candidate becomes a repair only when the stage-0 planner, on the task with the change
 made, returns a plan that UP's validator accepts (engines.solve validates every plan). A
 candidate that holds a repair already found is skipped: each repair is minimal among those
-found. The fallback candidates are tried only when no main one gave a repair, and two of
-the `max_calls` are kept for them. The search stops at `want` repairs, or where a bound
+found. The fallback candidates are tried after the main ones, while fewer than `want`
+repairs are found (a repair among them ranks after the main ones), and two of the
+`max_calls` are kept for them while no repair is found. The search stops at `want`
+repairs, or where a bound
 stops it: `max_calls` planner calls, or `seconds` in all (each call at most
 `call_seconds`); `cut` then says which bound left candidates untried.
 """
@@ -35,7 +37,8 @@ from ..orchestrate import Call, Run, Solver
 from ..pddl.build import to_up
 from ..virtual import VirtualSet
 from .candidates import Candidate, rank, tiers
-from .changes import Change, apply, describe
+from .changes import ADD_EFFECT, Change, apply, describe
+from .schema import idle
 
 
 @dataclass(frozen=True)
@@ -112,7 +115,7 @@ def search(
     if run.verdict in ("solved", "unexplained") or bounds.max_calls == 0:
         return Repairs()
     main, fallbacks = tiers(run, task, vset)
-    cands = main + fallbacks
+    cands, first, lazy = main + fallbacks, set(main), idle(task)
     progress(f"repairs: {len(main)} candidate changes, {len(fallbacks)} fallbacks")
     limit = min(bounds.call_seconds, bounds.seconds)
     if cands and 0 < limit <= least:
@@ -136,8 +139,8 @@ def search(
     running: deque[tuple[int, Candidate, Future]] = deque()
 
     def enough(i: int) -> bool:
-        """Enough repairs, or a fallback after a repair: no check from candidate i on."""
-        return len(found) >= bounds.want or (bool(found) and i >= len(main))
+        """Enough repairs: no check from candidate i on."""
+        return len(found) >= bounds.want
 
     def covered(cand: Candidate) -> bool:
         """A repair with a part of these changes works already."""
@@ -210,9 +213,17 @@ def search(
             pool.shutdown(wait=True, cancel_futures=True)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
-    # a goal fact put at the start last at equal rank: its plan is shorter for that alone
+    # the main candidates' repairs first; at equal rank, a goal fact put at the start last
+    # (its plan is shorter for that alone), an effect given to an action that only
+    # deletes first (schema.idle), then the cheaper plan
     found.sort(
-        key=lambda r: (*rank(r.changes), any(_states(goal, c) for c in r.changes), r.plan_cost)
+        key=lambda r: (
+            r.changes not in first,
+            *rank(r.changes),
+            any(_states(goal, c) for c in r.changes),
+            not any(c.kind == ADD_EFFECT and c.where in lazy for c in r.changes),
+            r.plan_cost,
+        )
     )
     return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), searched=True)
 
