@@ -111,14 +111,36 @@ def test_a_missing_drop_is_first_answered_by_the_action_that_undoes_pick():
     }
 
 
-def test_an_action_that_only_deletes_gets_the_lacking_effect_first(tmp_path):
-    """drop without its add effects only deletes carry: the lost `at` is first its own,
-    and its repair ranks first among those of one change, its longer plan notwithstanding."""
+def _idle_drop(tmp_path):
+    """gripper whose drop only deletes carry (its add effects removed)."""
     text = (GRIPPER / "domain.pddl").read_text()
     text = text.replace("(and (at ?b ?r) (free ?g) (not (carry ?b ?g)))", "(not (carry ?b ?g))")
     assert "(not (carry ?b ?g))))" in text
     (tmp_path / "domain.pddl").write_text(text)
-    task = api.load(tmp_path / "domain.pddl", GRIPPER / "problem.pddl")
+    return api.load(tmp_path / "domain.pddl", GRIPPER / "problem.pddl")
+
+
+def test_a_subgoal_of_a_layout_is_tried_as_an_effect_of_an_action_that_only_deletes(tmp_path):
+    """A layout whose goal list needs at(Ball1, roomB) below the task's goal: drop, which
+    only deletes, gets at(?b, ?r) among the main candidates; the task's goal atoms alone
+    are not tried so."""
+    task = _idle_drop(tmp_path)
+    vset = _vset(task)
+    sub = (_atom("at", "Ball1", "roomB"),)
+    ring = ((_atom("carry", "Ball1", "left"),), (_atom("carry", "Ball1", "right"),))
+    for goal_list, wanted in (((task.problem.goal, sub), True), ((task.problem.goal,), False)):
+        run = Run("layout", 2, "test", ring=ring, goal_list=goal_list)
+        main, _fallbacks = tiers(run, task, vset)
+        to_drop = [c[0] for c in main if len(c) == 1 and c[0].where == "drop"]
+        assert bool(to_drop) is wanted
+        if wanted:
+            assert to_drop[0].kind == "add_effect" and str(to_drop[0].literal) == "at(b,r)"
+
+
+def test_an_action_that_only_deletes_gets_the_lacking_effect_first(tmp_path):
+    """drop without its add effects only deletes carry: the lost `at` is first its own,
+    and its repair ranks first among those of one change, its longer plan notwithstanding."""
+    task = _idle_drop(tmp_path)
     vset = _vset(task)
     run = _lack_run(task, vset, [_atom("at", "Ball1", "roomB")])
     (first,) = candidates(run, task, vset)[0]
@@ -606,8 +628,9 @@ def test_a_move_that_arrives_nowhere_is_repaired_by_its_lost_add_effect(tmp_path
 
 def test_an_unbalanced_action_is_a_fallback_for_a_layout(tmp_path):
     # a ring needs `at` true: the unmatched delete of drive, put back with the other
-    # place, is offered once the main candidates (initial facts) are spent; never where
-    # drive is whole
+    # place, is offered; never where drive is whole. Here drive only deletes, so the ring's
+    # atom is among the main candidates as its effect (schema.idle), which the fallback
+    # then repeats no more
     text = (ROADS / "domain.pddl").read_text(encoding="utf-8")
     domain = tmp_path / "domain.pddl"
     domain.write_text(text.replace("(not (at ?v ?a)) (at ?v ?b)", "(not (at ?v ?a))"))
@@ -616,9 +639,12 @@ def test_an_unbalanced_action_is_a_fallback_for_a_layout(tmp_path):
     for path, offered in ((domain, True), (ROADS / "domain.pddl", False)):
         task = api.load(path, ROADS / "problem.pddl")
         main, fallbacks = tiers(run, task, _vset(task))
-        found = [c for f in fallbacks for c in f if c.kind == "add_effect" and c.where == "drive"]
+        found = [
+            c for f in main + fallbacks for c in f if c.kind == "add_effect" and c.where == "drive"
+        ]
         assert bool(found) == offered
-        assert not any(c.kind == "add_effect" for m in main for c in m)
+        assert any(str(c.literal) == "at(v,b)" for c in found) == offered
+        assert any(c.kind == "add_effect" for m in main for c in m) == offered
 
 
 def test_no_repair_search_with_repairs_0(runner):

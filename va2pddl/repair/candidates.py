@@ -11,6 +11,8 @@ found a plan with it (search.py). Where they come from:
   whose parameters can carry its arguments (then with one new
   parameter where none can; schema.py), or the facts set in the initial state, where one
   time is enough (never a goal literal: that no action makes it is the cause);
+- a layout problem (and any cause): a true literal of the layout or a subgoal of the goal
+  list as an effect of an action that only deletes;
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
   subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses), a goal
   literal last (a fact left out that the goal states as holding already; search.py
@@ -91,6 +93,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         if statics:
             groups.append(statics)
     out = (_combined(groups) if groups else []) + instead
+    subgoals = [g for sub in (run.goal_list or ())[1:] for g in sub]  # not the task's goal
+    out += _idle_options(task, steps, [*layout, *subgoals])
     facts = _init_changes(layout, init, goal, goal_last=True)
     if facts:
         sets = [c for k in range(1, MAX_LAYOUT_FACTS + 1) for c in combinations(facts, k)]
@@ -198,6 +202,17 @@ def _lack_options(
     if facts:
         out.append(facts)
     return out
+
+
+def _idle_options(task: Task, steps, needed: list[Literal]) -> list[Candidate]:
+    """Each true literal that a layout or a subgoal of the goal list needs, as an effect of
+    an action that only deletes (schema.idle): tyreworld's loosen without `loose`, whose lack shows
+    as a ring of have and in, with loose(nuts1, the-hub1) in the goal list."""
+    lazy = idle(task)
+    if not lazy:
+        return []
+    atoms = dict.fromkeys(x for x in needed if isinstance(x, Atom))
+    return [(c,) for lit in atoms for c in effects(task, steps, lit) if c.where in lazy]
 
 
 def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:
