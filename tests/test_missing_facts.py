@@ -20,12 +20,13 @@ from va2pddl.missing_facts import (
     FACT_PREFIX,
     HAS_PREFIX,
     MAY_PREFIX,
+    Candidates,
     near_misses,
     with_fact_actions,
 )
 from va2pddl.orchestrate import facts
 from va2pddl.orchestrate.run import Run, Why
-from va2pddl.peers import mirrored, odd
+from va2pddl.peers import mirrored, missing_twins, odd
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
 from va2pddl.report.text import as_markdown
@@ -350,9 +351,12 @@ def test_a_part_that_must_ride_against_its_belt_lacks_an_action():
     stage_1 = [(x.purpose, x.planner, x.status) for x in e.calls if x.stage == 1]
     assert stage_1 == [("stage", "relaxed-reachability", "unsolvable")]
     assert [x["planner"] for x in report["calls"] if x["stage"] == 1] == ["relaxed-reachability"]
-    # no single belt is tried again as a repair; the best one carries a part back
+    # no single belt fact is tried again as a repair (a belt as an effect, among the
+    # fallbacks, may be); the best one carries a part back
     tried = [x for x in e.calls if x.purpose == "repair"]
-    assert tried and not any("belt(" in x.goal for x in tried)
+    assert tried and not any(
+        x.goal.startswith("add belt(") and x.goal.endswith("the initial state") for x in tried
+    )
     best = report["repairs"][0]["changes"]
     assert [(x["kind"], x["where"]) for x in best] == [("add_action", "undo_ride")]
 
@@ -499,3 +503,51 @@ def test_a_twin_maps_the_other_arguments_as_the_facts_own_twins_do(tmp_path):
     task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
     wanted = ("step(d,c,left)", "step(d,c,right)", "step(b,a,right)", "step(a,d,left)")
     assert mirrored(task, tuple(atom(x) for x in wanted)) == (atom("step(d,c,left)"),)
+
+
+def _steps_task(tmp_path, steps: str, objects: str = "a b c d left right"):
+    """The links task with a three-place relation `step`, whose facts are `steps`."""
+    (tmp_path / "domain.pddl").write_text(
+        LINKS_DOMAIN.replace("(link ?x ?y)", "(step ?x ?y ?d)")
+        .replace("(link ?x ?y))", "(step ?x ?y ?d))")
+        .replace(":parameters (?x ?y)", ":parameters (?x ?y ?d)")
+    )
+    (tmp_path / "problem.pddl").write_text(
+        LINKS_PROBLEM.replace("(:objects a b c d)", f"(:objects {objects})").replace(
+            "(link a b) (link b a) (link b c) (link c b) (link c d)", steps
+        )
+    )
+    return api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+
+
+def test_the_twins_the_facts_lack_are_of_the_form_most_facts_twins_have(tmp_path):
+    """A move the other way swaps the places and maps the direction (sokoban's MOVE-DIR):
+    step(d, c, left) is lacking, not the reversals step(right, b, a), which no fact has. A
+    line read backwards reverses all three (pegsol's IN-LINE): line(e, d, c) is lacking."""
+    moves = "(step a b right) (step b a left) (step b c right) (step c b left) (step c d right)"
+    task = _steps_task(tmp_path, moves)
+    assert missing_twins(task, {"step"}) == (atom("step(d,c,left)"),)
+    lines = "(step a b c) (step c b a) (step b c d) (step d c b) (step c d e)"
+    task = _steps_task(tmp_path, lines, "a b c d e")
+    assert missing_twins(task, {"step"}) == (atom("step(e,d,c)"),)
+    # one way round: no relation of twins, nothing lacking
+    task = _steps_task(tmp_path, "(step a b c) (step b c d) (step c d e)", "a b c d e")
+    assert missing_twins(task, {"step"}) == ()
+
+
+def test_the_lacking_twins_are_tried_where_a_bound_cut_the_near_misses(tmp_path, monkeypatch):
+    """Where the near misses are cut by a bound and hold nothing (sokoban's MOVE-DIR, which
+    relates all of move's parameters), the twin that the facts lack is still tried."""
+    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    monkeypatch.setattr(facts, "near_misses", lambda _t: Candidates((), True))
+    fake = Scripted([NO])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
+    found = facts.missing_fact(c)
+    assert found.missing is None and found.ruled_out == 0  # a cut: no proof of the others
+    assert [x.goal.split(" [")[1] for x in c.calls] == [
+        "one static fact added, the twin of a fact]"
+    ]
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert offered == {f"{MAY_PREFIX}link(d, c)"}

@@ -50,8 +50,8 @@ def near_misses(task: Task) -> Candidates:
     """The ground static atoms that are no fact and the only static precondition that
     some grounding of a normal action lacks (see the module's docstring)."""
     assert task.problem is not None
-    statics = _candidate_predicates(task)
-    negated = _negated(task.domain.actions)
+    statics = candidate_predicates(task)
+    negated = negated_predicates(task.domain.actions)
     every_static = {p.name for p in task.domain.predicates if p.static}
     facts = facts_by_predicate(task.problem)
     join = static_join(task)
@@ -108,11 +108,11 @@ def covered(task: Task) -> frozenset[str]:
         if isinstance(e, When)
         for x, _ in atoms_of(e.condition)
     }
-    out = _candidate_predicates(task) - _negated(task.domain.actions) - conditions
+    out = candidate_predicates(task) - negated_predicates(task.domain.actions) - conditions
     return frozenset(p for p in out if task.domain.predicate(p).arity > 0)
 
 
-def _candidate_predicates(task: Task) -> set[str]:
+def candidate_predicates(task: Task) -> set[str]:
     statics = {p.name for p in task.domain.predicates if p.static and not p.is_type}
     return {s for s in statics if not s.startswith("va_")}  # va2pddl's own, as va_equal
 
@@ -121,7 +121,7 @@ def _holds(atom: Atom, facts) -> bool:
     return atom.is_ground and tuple(str(t) for t in atom.args) in facts.get(atom.pred, ())
 
 
-def _negated(actions: tuple[Action, ...]) -> set[str]:
+def negated_predicates(actions: tuple[Action, ...]) -> set[str]:
     """The predicates some precondition or effect condition reads negated."""
     out = set()
     for a in actions:

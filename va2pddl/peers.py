@@ -2,7 +2,8 @@
 initial facts (repair candidates, repair/candidates.py), `odd(task, atoms)` picks the
 atoms that would fill such a gap (the first missing static facts tried,
 orchestrate/facts.py), and `mirrored(task, atoms)` those that would be the twin of a fact
-of a relation whose facts mostly come in twins (a road back, a move the other way).
+of a relation whose facts mostly come in twins (a road back, a move the other way);
+`missing_twins(task, preds)` lists every such twin that the initial facts lack.
 
 An object's signature is the set of places (predicate, position) where it stands in the
 initial facts. Its peers are the other objects whose signature holds all of it. When at
@@ -26,6 +27,8 @@ Role = tuple[str, int]
 #: the facts proposed at most for one object and place, and in all
 PER_PLACE = 3
 MAX_FACTS = 12
+#: a relation whose facts lack more twins than this is not read as one of twins
+MAX_TWINS = 20
 
 
 class Peers:
@@ -119,12 +122,54 @@ def mirrored(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:
     )
 
 
+def missing_twins(task: Task, preds: set[str]) -> tuple[Atom, ...]:
+    """The twins that the initial facts of `preds` lack (_twins), for each predicate that
+    lacks at most MAX_TWINS: sokoban's removed `MOVE-DIR(pos-2-6, pos-3-6, dir-right)`
+    beside `MOVE-DIR(pos-3-6, pos-2-6, dir-left)`, found without a grounding of an action
+    (the near misses of a predicate that alone relates an action's parameters are too
+    many to list)."""
+    assert task.problem is not None
+    facts: dict[str, set[tuple[str, ...]]] = {}
+    for f in task.problem.init:
+        if f.pred in preds:
+            facts.setdefault(f.pred, set()).add(tuple(t.name for t in f.args))
+    out: list[Atom] = []
+    for pred in sorted(facts):
+        lacking = sorted(_lacking(facts[pred]))
+        if len(lacking) <= MAX_TWINS:
+            out += [Atom(pred, tuple(Const(a) for a in args)) for args in lacking]
+    return tuple(out)
+
+
 def _twins(rows: set[tuple[str, ...]]) -> set[tuple[str, ...]]:
     """The twins of a relation's facts that are no facts, where at least half of its
     facts have theirs (else none). A twin reverses a fact's arguments, or swaps its first
     two and maps the others as the facts' own twins do (`dir-down` to `dir-up`, learnt
     from the pairs both ways). A fact that relates an object to itself is not counted."""
     related = [r for r in rows if len(r) > 1 and r[0] != r[1]]
+    forms = _forms(related)
+    if not related or 2 * sum(any(f(r) in rows for f in forms) for r in related) < len(related):
+        return set()
+    return {t for r in related for f in forms if (t := f(r)) is not None} - rows
+
+
+def _lacking(rows: set[tuple[str, ...]]) -> set[tuple[str, ...]]:
+    """The twins that the facts lack, of the one form (_forms) that most facts' twins
+    have, where at least half have theirs: the reversal for pegsol's IN-LINE, the swap
+    with the direction mapped for sokoban's MOVE-DIR (whose reversals are no facts)."""
+    related = [r for r in rows if len(r) > 1 and r[0] != r[1]]
+    best: tuple[int, list] | None = None
+    for f in _forms(related):
+        twins = [f(r) for r in related]
+        have = sum(t in rows for t in twins)
+        if 2 * have >= len(related) and (best is None or have > best[0]):
+            best = (have, twins)
+    return set() if best is None else {t for t in best[1] if t is not None} - rows
+
+
+def _forms(related: list[tuple[str, ...]]):
+    """The two forms of a twin: the arguments reversed; the first two swapped and the
+    others mapped as the facts' own pairs map them (None where they do not)."""
     back: dict[tuple[str, ...], list[tuple[str, ...]]] = {}
     for r in related:
         back.setdefault(r[:2], []).append(r[2:])
@@ -133,12 +178,10 @@ def _twins(rows: set[tuple[str, ...]]) -> set[tuple[str, ...]]:
     for (rest, other), _n in counts.most_common():
         mapped.setdefault(rest, other)
 
-    def of(r: tuple[str, ...]) -> set[tuple[str, ...]]:
-        out = {r[::-1]}
-        if r[2:] in mapped:
-            out.add((r[1], r[0]) + mapped[r[2:]])
-        return out
+    def reversed_(r: tuple[str, ...]) -> tuple[str, ...] | None:
+        return r[::-1]
 
-    if not related or 2 * sum(bool(of(r) & rows) for r in related) < len(related):
-        return set()
-    return {t for r in related for t in of(r)} - rows
+    def swapped(r: tuple[str, ...]) -> tuple[str, ...] | None:
+        return (r[1], r[0]) + mapped[r[2:]] if r[2:] in mapped else None
+
+    return (reversed_, swapped)

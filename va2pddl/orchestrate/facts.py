@@ -18,8 +18,14 @@ from dataclasses import dataclass, replace
 from ..defaults import FACTS_SECONDS
 from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import Outcome
-from ..missing_facts import added_facts, near_misses, with_fact_actions
-from ..peers import mirrored, odd
+from ..missing_facts import (
+    added_facts,
+    candidate_predicates,
+    near_misses,
+    negated_predicates,
+    with_fact_actions,
+)
+from ..peers import mirrored, missing_twins, odd
 from ..static_check import instance_of, shown
 from ..virtual import at_most_one, produced
 from .calls import Caller
@@ -139,15 +145,22 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     one reported (the paper's Case 3 names isCard(key14), and keyDoor(key12, door14) would
     do as well); among them, those that are the twin of a fact first (peers.mirrored:
     sokoban's missing move up beside the move down, not a move that skips a cell). Then
-    the twins among all, then those that put an object where its peers stand and it does not
-    (peers.odd: grid's `place(node0-2)`, where every other node is a place, before a lock
-    of another shape); the others only where those are proved not to."""
+    the twins among all, then the twins that the facts lack and the near misses do not hold
+    (peers.missing_twins: a bound may have cut the near misses), then those that put an
+    object where its peers stand and it does not (peers.odd: grid's `place(node0-2)`,
+    where every other node is a place, before a lock of another shape); the others only
+    where those are proved not to."""
     found = near_misses(c.task)
-    if not found.atoms:
+    # the twins that the facts lack, near misses or not: where a bound cut the near misses
+    # (sokoban's move-dir relates all of move's parameters), the removed one may be here
+    readable = candidate_predicates(c.task) - negated_predicates(c.task.domain.actions)
+    lacking = missing_twins(c.task, readable)
+    if not found.atoms and not lacking:
         return Search()
     cut = " (some actions' candidates left out: past a bound)" if found.cut else ""
     c.progress(
         f"  {len(found.atoms)} static atoms are each the one an action's grounding lacks{cut}"
+        + (f"; {len(lacking)} twins of facts are no facts" if lacking else "")
     )
     first = tuple(a for a in found.atoms if any(instance_of(x, a) for x in named))
     one: Outcome | None = None
@@ -157,6 +170,7 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
         (tuple(a for a in twins if a in first), TWIN),
         (first, NAMED),
         (twins, TWIN_ANY),
+        (tuple(a for a in lacking if a not in twins), TWIN_ANY),
         (odd(c.task, found.atoms), ODD),
         (found.atoms, ONE),
     )
@@ -166,7 +180,7 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
         if atoms and not set(atoms) <= tried:
             one = _call(c, atoms, tag)
             tried |= set(atoms)
-    assert one is not None  # the last tier holds every candidate
+    assert one is not None  # the last two tiers hold every candidate
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
         return Search(Missing(fact, one.planner), planner=one.planner)
