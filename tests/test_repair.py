@@ -419,6 +419,30 @@ def test_two_checks_run_side_by_side_and_find_what_one_at_a_time_finds():
     assert solver.most == 1
 
 
+def test_an_interrupt_while_checks_run_side_by_side_ends_them_and_is_raised():
+    """An interrupt in the waiting thread (here from its progress line) is raised once
+    the checks of the other threads have ended: none is left running."""
+    task = api.load(*NO_BALL)
+    solver = Slow(set(), seconds=0.3)
+
+    def interrupt(line):
+        if line.startswith("  -> "):
+            raise KeyboardInterrupt
+
+    before = threading.active_count()
+    with pytest.raises(KeyboardInterrupt):
+        search(
+            _layout_run(task),
+            task,
+            _vset(task),
+            solver,
+            PLANNERS["fast-downward"],
+            Bounds(jobs=2),
+            progress=interrupt,
+        )
+    assert solver.now == 0 and threading.active_count() == before
+
+
 def test_a_check_made_beside_the_last_wanted_repair_counts_but_adds_nothing():
     """With one repair wanted, the check started beside the one that gives it is a call
     made (tried), and its repair is not taken: the search one at a time never made it."""
