@@ -133,6 +133,9 @@ def test_a_subgoal_of_a_layout_is_tried_as_an_effect_of_an_action_that_only_dele
         main, _fallbacks = tiers(run, task, vset)
         to_drop = [c[0] for c in main if len(c) == 1 and c[0].where == "drop"]
         assert bool(to_drop) is wanted
+        # the ring's facts are still candidates alone, not only beside drop's effect
+        assert ((Change("add_fact", "init", ring[0][0]),)) in main
+        assert not any(len(c) > 1 and c[0].where == "drop" for c in main)
         if wanted:
             assert to_drop[0].kind == "add_effect" and str(to_drop[0].literal) == "at(b,r)"
 

@@ -11,8 +11,8 @@ found a plan with it (search.py). Where they come from:
   whose parameters can carry its arguments (then with one new
   parameter where none can; schema.py), or the facts set in the initial state, where one
   time is enough (never a goal literal: that no action makes it is the cause);
-- a layout problem (and any cause): a true literal of the layout or a subgoal of the goal
-  list as an effect of an action that only deletes;
+- a layout problem without a lack: a true literal of the layout or a subgoal of the goal
+  list as an effect of an action that only deletes, alone;
 - a layout problem: initial facts among the atoms of the semi steps, the ring and the
   subgoal reached alone, in sets of growing size (Goebelbecker et al.'s excuses), a goal
   literal last (a fact left out that the goal states as holding already; search.py
@@ -93,13 +93,14 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         if statics:
             groups.append(statics)
     out = (_combined(groups) if groups else []) + instead
-    subgoals = [g for sub in (run.goal_list or ())[1:] for g in sub]  # not the task's goal
-    out += _idle_options(task, steps, [*layout, *subgoals])
     facts = _init_changes(layout, init, goal, goal_last=True)
     if facts:
         sets = [c for k in range(1, MAX_LAYOUT_FACTS + 1) for c in combinations(facts, k)]
         base = out or [()]
         out = out + [b + s for s in sets[:MAX_COMBINATIONS] for b in base][:MAX_COMBINATIONS]
+    if not lacking:  # alone, not combined with the facts: each answers the layout by itself
+        subgoals = [g for sub in (run.goal_list or ())[1:] for g in sub]  # not the task's goal
+        out += _idle_options(task, steps, [*layout, *subgoals])
     lost = missing_facts(task, _cause_objects(run, lits))
     out += [(c,) for c in _init_changes(list(lost), init, goal, goal_last=True)]
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
