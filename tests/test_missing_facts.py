@@ -551,3 +551,17 @@ def test_the_lacking_twins_are_tried_where_a_bound_cut_the_near_misses(tmp_path,
     ]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
     assert offered == {f"{MAY_PREFIX}link(d, c)"}
+
+
+def test_a_lacking_twin_that_runs_out_leaves_the_near_misses_their_call(tmp_path, monkeypatch):
+    """The lacking twins are no near misses: their call running out of time ends nothing,
+    and the near misses' own call still proves that none of them gives a plan."""
+    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    near = (atom("link(d,a)"), atom("link(a,d)"))
+    monkeypatch.setattr(facts, "near_misses", lambda _t: Candidates(near, False))
+    fake = Scripted([Outcome("timeout", "fake", seconds=5.0), NO])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
+    found = facts.missing_fact(c)
+    assert len(c.calls) == 2 and found.ruled_out == 2 and found.missing is None

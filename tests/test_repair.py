@@ -4,6 +4,7 @@ each repair checked again by another planner on the PDDL that --repair-out write
 
 from __future__ import annotations
 
+import importlib
 import json
 import threading
 import time
@@ -24,6 +25,8 @@ from va2pddl.repair.schema import unbalanced
 from va2pddl.static_check import Finding
 
 from .conftest import TEMPLATES, load, template
+
+SEARCH = importlib.import_module("va2pddl.repair.search")
 
 GRIPPER = TEMPLATES / "pddl" / "gripper"
 NO_DROP = (GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem.pddl")
@@ -422,15 +425,41 @@ def test_two_checks_run_side_by_side_and_find_what_one_at_a_time_finds():
     assert solver.most == 1
 
 
-def test_an_interrupt_while_checks_run_side_by_side_ends_them_and_is_raised():
-    """An interrupt in the waiting thread (here from its progress line) is raised once
-    the checks of the other threads have ended: none is left running."""
-    task = api.load(*NO_BALL)
-    solver = Slow(set(), seconds=0.3)
+class Blocking:
+    """A solver whose check blocks until kill_running releases it, as a killed planner
+    ends its call."""
 
-    def interrupt(line):
-        if line.startswith("  -> "):
-            raise KeyboardInterrupt
+    def __init__(self):
+        self.release, self.started, self.calls = threading.Event(), threading.Event(), 0
+
+    def __call__(self, problem, planner, timeout):
+        self.calls += 1
+        self.started.set()
+        self.release.wait(30)
+        return Outcome("timeout", planner.name)
+
+
+def test_an_interrupt_kills_the_running_checks_and_starts_no_more(monkeypatch):
+    """An interrupt in the waiting thread (here from the progress line of the second
+    check, once the first one's planner runs) kills the planners of the checks' threads,
+    starts no other check, and is raised once every check has ended."""
+    task = api.load(*NO_BALL)
+    solver, killed = Blocking(), []
+
+    def kill(threads):
+        killed.append(set(threads))
+        solver.release.set()
+
+    monkeypatch.setattr(SEARCH, "kill_running", kill)
+
+    starts = []
+
+    def progress(line):
+        if line.startswith("  repair:"):
+            starts.append(line)
+            if len(starts) == 2:  # the second check, once the first one's planner runs
+                solver.started.wait(5)
+                raise KeyboardInterrupt
 
     before = threading.active_count()
     with pytest.raises(KeyboardInterrupt):
@@ -441,9 +470,59 @@ def test_an_interrupt_while_checks_run_side_by_side_ends_them_and_is_raised():
             solver,
             PLANNERS["fast-downward"],
             Bounds(jobs=2),
-            progress=interrupt,
+            progress=progress,
         )
-    assert solver.now == 0 and threading.active_count() == before
+    assert killed and all(killed) and solver.calls == 1
+    assert threading.active_count() == before
+
+
+def _scripted_tiers(monkeypatch, main, fallbacks=()):
+    monkeypatch.setattr(SEARCH, "tiers", lambda _r, _t, _v: (list(main), list(fallbacks)))
+
+
+def test_a_check_that_a_running_one_may_make_needless_waits_for_it(monkeypatch):
+    """Candidates A, A+x, C, D, E with A and E good and 4 calls: one at a time, A+x is
+    skipped once A is a repair, and E is found; side by side too (A+x is not started
+    beside A, which would spend a call on it)."""
+    task = api.load(*NO_BALL)
+    a, x, c, d, e = (
+        (Change("add_fact", "init", _atom("carry", b, g)),)
+        for b, g in (("Ball1", "left"), ("Ball1", "right"), ("Ball2", "left"), ("Ball2", "right"))
+        + (("Ball3", "left"),)
+    )
+    _scripted_tiers(monkeypatch, [a, a + x, c, d, e])
+    good = {"carry(Ball1, left)", "carry(Ball3, left)"}
+    seen = {}
+    for jobs in (1, 2):
+        solver = Slow(good, seconds=0.05)
+        r = search(
+            _layout_run(task),
+            task,
+            _vset(task),
+            solver,
+            PLANNERS["fast-downward"],
+            Bounds(4, jobs=jobs),
+        )
+        seen[jobs] = ([x.changes for x in r.found], r.tried, r.cut)
+    assert seen[1] == seen[2] == ([a, e], 4, None)
+
+
+def test_a_fallback_that_is_a_part_of_a_main_repair_replaces_it(monkeypatch):
+    """A main candidate of two facts gives a plan, and so does a fallback of one of them:
+    the repairs stay minimal among those found."""
+    task = api.load(*NO_BALL)
+    a = (Change("add_fact", "init", _atom("carry", "Ball1", "left")),)
+    x = (Change("add_fact", "init", _atom("carry", "Ball2", "left")),)
+    _scripted_tiers(monkeypatch, [a + x], [a])
+    r = search(
+        _layout_run(task),
+        task,
+        _vset(task),
+        Script({"carry(Ball1, left)"}),
+        PLANNERS["fast-downward"],
+        Bounds(8, jobs=1),
+    )
+    assert [x.changes for x in r.found] == [a] and r.tried == 2
 
 
 def test_a_check_made_beside_the_last_wanted_repair_counts_but_adds_nothing():

@@ -200,6 +200,8 @@ def explain(
         bounds = (
             repair if left is None else replace(repair, seconds=max(min(repair.seconds, left), 0))
         )
+        if solver is not solve:  # another solver is not known to be called from two threads
+            bounds = replace(bounds, jobs=1)
         least = caller.model_seconds()
         found = repair_search(r, user, vset, solver, verifier, bounds, progress, least)
         return explanation(r, user, vset, found)

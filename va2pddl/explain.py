@@ -154,6 +154,7 @@ class Explanation:
                 "candidates": self.repair_search.candidates,
                 "tried": self.repair_search.tried,
                 "cut": self.repair_search.cut,
+                "seconds": round(self.repair_search.seconds, 3),
             },
             "unknown_achievers": list(self.unknown),
             "reason": None if self.why is None else self.why.value,

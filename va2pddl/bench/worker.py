@@ -75,7 +75,8 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "causes": causes(report),
         "groups": groups(report),
         "repairs": report["repairs"],
-        "repair_seconds": sum(c.seconds for c in e.calls if c.purpose == "repair"),
+        # the search's wall time: its checks may run side by side
+        "repair_seconds": e.repair_search.seconds,
         "repair_search": report["repair_search"],
     }
 

@@ -114,8 +114,8 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
 #: inside their planner processes
 _UP_LOCK = threading.Lock()
 
-#: the engines whose planner runs now, in any thread (kill_running)
-_RUNNING: set = set()
+#: the engines whose planner runs now, each with the thread that runs it (kill_running)
+_RUNNING: dict[object, int] = {}
 
 
 def up_turn() -> threading.Lock:
@@ -124,11 +124,12 @@ def up_turn() -> threading.Lock:
     return _UP_LOCK
 
 
-def kill_running() -> None:
-    """Kill the planner of every call that runs now, in any thread (an interrupt of the
-    thread that waits for them)."""
-    for engine in list(_RUNNING):
-        up_inside.kill(engine)
+def kill_running(threads: set[int]) -> None:
+    """Kill the planner of every call that runs now in one of `threads` (thread idents):
+    an interrupt of the thread that waits for them."""
+    for engine, thread in list(_RUNNING.items()):
+        if thread in threads:
+            up_inside.kill(engine)
 
 
 def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) -> Outcome:
@@ -237,14 +238,14 @@ def _solve_once(
             up_inside.private_sas_file(engine)
             up_inside.take_turns(engine, turn.give, turn.take)
             started(p.name, engine)
-            _RUNNING.add(engine)
+            _RUNNING[engine] = threading.get_ident()
             try:
                 result = engine.solve(problem, timeout=timeout)
             except BaseException:
                 up_inside.kill(engine)  # an interrupt or SIGTERM: the planner must not outlive us
                 raise
             finally:
-                _RUNNING.discard(engine)
+                _RUNNING.pop(engine, None)
             seconds = time.perf_counter() - start
             in_planner = float((result.metrics or {}).get("engine_internal_time", seconds))
             log = "\n".join(m.message for m in result.log_messages or ())

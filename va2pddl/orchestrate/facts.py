@@ -2,7 +2,9 @@
 (beyond the paper; README, "A missing static fact").
 
 The candidates are missing_facts.near_misses: static atoms that are the only static
-precondition some grounding of an action lacks. A call lets a plan add one of them
+precondition some grounding of an action lacks; and the twins that the initial facts
+lack (peers.missing_twins), which a bound may have cut from them. A call lets a plan add
+one of them
 (`virtual.at_most_one`). Its plan is validated, and without its fact step it is a plan of
 the task with that fact added; since stage 0 proved that the task has no plan, no fewer
 facts do. A timeout claims nothing, and nor does one call's "no plan" alone. Where every
@@ -166,21 +168,27 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     one: Outcome | None = None
     tried: set[Atom] = set()
     twins = mirrored(c.task, found.atoms)
+    # each tier's near misses are among the last tier's; the twins that the facts lack
+    # (near misses none of them) are apart: their call ends the search only with a plan
     tiers = (
-        (tuple(a for a in twins if a in first), TWIN),
-        (first, NAMED),
-        (twins, TWIN_ANY),
-        (tuple(a for a in lacking if a not in twins), TWIN_ANY),
-        (odd(c.task, found.atoms), ODD),
-        (found.atoms, ONE),
+        (tuple(a for a in twins if a in first), TWIN, True),
+        (first, NAMED, True),
+        (twins, TWIN_ANY, True),
+        (tuple(a for a in lacking if a not in twins), TWIN_ANY, False),
+        (odd(c.task, found.atoms), ODD, True),
+        (found.atoms, ONE, True),
     )
-    for atoms, tag in tiers:
-        if one is not None and one.status != "unsolvable":
+    for atoms, tag, nested in tiers:
+        if not atoms or set(atoms) <= tried:
+            continue
+        o = _call(c, atoms, tag)
+        tried |= set(atoms)
+        if nested or one is None:
+            one = o
+        if o.status == "solved" or (nested and o.status != "unsolvable"):
+            one = o
             break  # a plan, or a try that ran out: one with more candidates fares no better
-        if atoms and not set(atoms) <= tried:
-            one = _call(c, atoms, tag)
-            tried |= set(atoms)
-    assert one is not None  # the last two tiers hold every candidate
+    assert one is not None  # the near misses, or else the lacking twins, are some tier's
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
         return Search(Missing(fact, one.planner), planner=one.planner)

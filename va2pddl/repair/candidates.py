@@ -60,6 +60,8 @@ MAX_LAYOUT_FACTS = 3
 MAX_COMBINATIONS = 200
 #: the groundings of a finding's variables tried at most
 MAX_GROUNDINGS = 50
+#: the effects of actions that only delete tried for one literal of a layout, at most
+IDLE_EFFECTS = 2
 _ORDER = {ADD_EFFECT: 0, ADD_ACTION: 0, ADD_FACT: 1, REMOVE_FACT: 1, REMOVE_GOAL: 2}
 
 
@@ -71,8 +73,8 @@ def candidates(run: Run, task: Task, vset: VirtualSet) -> list[Candidate]:
 
 
 def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list[Candidate]]:
-    """The main candidates, and the fallbacks that the search tries only when no main
-    one gave a plan (see the module's docstring)."""
+    """The main candidates, and the fallbacks that the search tries after them, while
+    fewer than the wanted repairs are found (see the module's docstring)."""
     assert task.problem is not None
     steps = run.plan or ()
     lits = vset.literals(steps)
@@ -213,7 +215,10 @@ def _idle_options(task: Task, steps, needed: list[Literal]) -> list[Candidate]:
     if not lazy:
         return []
     atoms = dict.fromkeys(x for x in needed if isinstance(x, Atom))
-    return [(c,) for lit in atoms for c in effects(task, steps, lit) if c.where in lazy]
+    out: list[Candidate] = []
+    for lit in atoms:  # at most IDLE_EFFECTS a literal, the best bound first (effects)
+        out += [(c,) for c in effects(task, steps, lit) if c.where in lazy][:IDLE_EFFECTS]
+    return out
 
 
 def _static_options(run: Run, task: Task, init: set[Atom]) -> list[Candidate]:

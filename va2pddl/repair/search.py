@@ -2,21 +2,23 @@
 
 A candidate becomes a repair only when the stage-0 planner, on the task with the change
 made, returns a plan that UP's validator accepts (engines.solve validates every plan). A
-candidate that holds a repair already found is skipped: each repair is minimal among those
-found. The fallback candidates are tried after the main ones, while fewer than `want`
-repairs are found (a repair among them ranks after the main ones), and two of the
-`max_calls` are kept for them while no repair is found. The search stops at `want`
-repairs, or where a bound
-stops it: `max_calls` planner calls, or `seconds` in all (each call at most
-`call_seconds`); `cut` then says which bound left candidates untried.
+candidate that holds a repair already found is skipped, and a repair that a later one
+holds a part of is dropped: each repair is minimal among those found. The fallback
+candidates are tried after the main ones, while fewer than `want` repairs are found (a
+repair among them ranks after the main ones), and two of the `max_calls` are kept for them
+while no repair is found. The search stops at `want` repairs, or where a bound stops it:
+`max_calls` planner calls, or `seconds` in all (each call at most `call_seconds`); `cut`
+then says which bound left candidates untried. Up to `jobs` checks run side by side
+(_Checks), their answers taken in the order they were started.
 """
 
 from __future__ import annotations
 
+import threading
 import time
 from collections import deque
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 
 from unified_planning.exceptions import UPException
@@ -83,6 +85,7 @@ class Repairs:
     cut: str | None = None  # the bound that stopped the search with candidates untried
     calls: tuple[Call, ...] = ()
     searched: bool = False  # False: no search was made (solved, unexplained, or off)
+    seconds: float = 0.0  # the search's wall time (its checks may run side by side)
 
 
 @dataclass(frozen=True)
@@ -127,7 +130,7 @@ def search(
         progress(f"  {why}")
         return Repairs((), 0, len(cands), why, searched=True)
     goal = set(task.problem.goal) if task.problem else set()
-    start = time.perf_counter()
+    deadline = time.perf_counter() + bounds.seconds
     found: list[Repair] = []
     calls: list[Call] = []
     cut = None
@@ -135,11 +138,9 @@ def search(
     spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
     skipped = 0  # main candidates passed over to leave the fallbacks their calls
     made = 0  # checks started
-    width = max(1, bounds.jobs if not planner.members else 1)
-    running: deque[tuple[int, Candidate, Future]] = deque()
+    checks = _Checks(max(1, bounds.jobs if not planner.members else 1), progress)
 
-    def enough(i: int) -> bool:
-        """Enough repairs: no check from candidate i on."""
+    def enough() -> bool:
         return len(found) >= bounds.want
 
     def covered(cand: Candidate) -> bool:
@@ -147,34 +148,33 @@ def search(
         return any(set(r.changes) <= set(cand) for r in found)
 
     def settle() -> None:
-        """The oldest running check's answer, taken as the sequential search would: a
-        check started beside one that then gave a repair counts as a call, and its repair
-        is dropped where the sequential search would not have checked it."""
-        i, cand, future = running.popleft()
-        repair, call, lines = future.result()
-        for line in lines:
-            progress(line)
+        """The oldest running check's answer, taken as the search one at a time takes it:
+        a check started beside one that then gave the last wanted repair counts as a call,
+        and its repair is dropped."""
         nonlocal made
+        cand, repair, call = checks.oldest()
         if call is None:
             made -= 1  # not tried after all: the goal holds at the start with it
         else:
             calls.append(call)
-        if repair is not None and not (enough(i) or covered(cand)):
+        if repair is not None and not (enough() or covered(cand)):
+            # a repair that a later one (a fallback) holds a part of is not minimal
+            found[:] = [r for r in found if not set(repair.changes) < set(r.changes)]
             found.append(repair)
 
-    pool = ThreadPoolExecutor(width) if width > 1 else None
+    interrupted = True
     try:
         i = 0
         while i < len(cands):
             cand = cands[i]
-            if enough(i):
+            if enough():
                 break
             if covered(cand):
                 i += 1
                 continue
-            left = max(bounds.seconds - (time.perf_counter() - start), 0.0)
+            left = max(deadline - time.perf_counter(), 0.0)
             if made >= bounds.max_calls or left <= 0:
-                if running:  # a running check may yet end the search: wait for it
+                if checks.running:  # a running check may yet end the search: wait for it
                     settle()
                     continue
                 cut = (
@@ -186,31 +186,25 @@ def search(
                 cut += f"; {len(cands) - i + skipped} candidates untried"
                 break
             if spare and not found and i < len(main) and made >= bounds.max_calls - spare:
-                if running:  # only where no running check gives a repair
+                if checks.running:  # only where no running check gives a repair
                     settle()
                     continue
                 skipped += 1
                 i += 1
                 continue
-            if len(running) >= width:
+            # a running check that holds a part of this one may make it needless: the
+            # search one at a time would then skip it, and so spend no call on it
+            if checks.full() or checks.holding_part_of(cand):
                 settle()
                 continue
-            limit = min(left, bounds.call_seconds)
-            args = (task, goal, cand, solver, planner, limit)
-            if pool is None:
-                running.append((i, cand, _done(_verify(*args))))
-            else:
-                running.append((i, cand, pool.submit(_verify, *args)))
+            checks.start(cand, _verify, task, goal, cand, solver, planner, deadline, bounds)
             made += 1
             i += 1
-        while running:
+        while checks.running:
             settle()
-    except BaseException:
-        kill_running()  # the checks of other threads must not outlive an interrupt
-        raise
+        interrupted = False
     finally:
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+        checks.close(interrupted)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
     # the main candidates' repairs first; at equal rank, a goal fact put at the start last
@@ -225,7 +219,58 @@ def search(
             r.plan_cost,
         )
     )
-    return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), searched=True)
+    seconds = time.perf_counter() - (deadline - bounds.seconds)
+    return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), True, seconds)
+
+
+class _Checks:
+    """The checks that run, at most `width` at once (the first in this thread where
+    `width` is 1), answered in the order they were started."""
+
+    def __init__(self, width: int, progress: Callable[[str], None]):
+        self.width, self.progress = width, progress
+        self.pool = ThreadPoolExecutor(width) if width > 1 else None
+        self.running: deque[tuple[Candidate, Future]] = deque()
+        self.threads: set[int] = set()  # the threads that ran checks, for kill_running
+        self.stop = threading.Event()  # set on an interrupt: no planner is started then
+
+    def full(self) -> bool:
+        return len(self.running) >= self.width
+
+    def holding_part_of(self, cand: Candidate) -> bool:
+        return any(set(c) <= set(cand) for c, _f in self.running)
+
+    def start(self, cand: Candidate, verify, *args) -> None:
+        self.progress(f"  repair: {describe(cand)}")
+        if self.pool is None:
+            self.running.append((cand, _done(verify(*args, self.stop))))
+        else:
+            self.running.append((cand, self.pool.submit(self._in_thread, verify, *args)))
+
+    def _in_thread(self, verify, *args):
+        self.threads.add(threading.get_ident())
+        return verify(*args, self.stop)
+
+    def oldest(self) -> tuple[Candidate, Repair | None, Call | None]:
+        """The oldest check's candidate, repair and call; its progress line said."""
+        cand, future = self.running.popleft()
+        repair, call, line = future.result()
+        side = f": {describe(cand)}" if self.width > 1 else ""
+        self.progress(line + side)
+        return cand, repair, call
+
+    def close(self, interrupted: bool) -> None:
+        """On an interrupt, no planner is started any more, and those that run are killed
+        until every check has ended (a check may be about to start one)."""
+        if self.pool is None:
+            return
+        if interrupted:
+            self.stop.set()
+            futures = [f for _c, f in self.running]
+            while not all(f.done() for f in futures):
+                kill_running(self.threads)
+                wait(futures, 0.05)
+        self.pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _verify(
@@ -234,27 +279,30 @@ def _verify(
     cand: Candidate,
     solver: Solver,
     planner: Planner,
-    limit: float,
-) -> tuple[Repair | None, Call | None, list[str]]:
+    deadline: float,
+    bounds: Bounds,
+    stop: threading.Event,
+) -> tuple[Repair | None, Call | None, str]:
     """The repair, if the planner's plan shows one, the call (None: none was made, since
-    the change makes the goal hold at the start: a plan of no steps, no repair), and the
-    progress lines of the check. It may run beside another check: the UP problem is built
-    in its turn at UP's shared expressions (engines.solve.up_turn)."""
+    the change makes the goal hold at the start, or no time or an interrupt left none),
+    and the progress line of the answer. It may run beside another check: the UP problem
+    is built in its turn at UP's shared expressions (engines.solve.up_turn), and the time
+    the check may take is taken from `deadline` once it is built."""
     what = describe(cand)
-    lines = [f"  repair: {what}"]
     states = any(c.kind == "remove_goal" or _states(goal, c) for c in cand)
     try:
         with up_turn():
             fixed = apply(task, cand)
             if states and _holds_at_start(fixed):
-                lines.append("  -> not tried: with it the goal holds at the start")
-                return None, None, lines
+                return None, None, "  -> not tried: with it the goal holds at the start"
             problem = to_up(fixed)
     except (Va2pddlError, UPException) as e:  # a change the PDDL cannot carry: no repair
         o = Outcome("error", planner.name, reason=str(e))
     else:
+        limit = min(bounds.call_seconds, deadline - time.perf_counter())
+        if limit <= 0 or stop.is_set():
+            return None, None, "  -> not tried: the repair time ran out"
         o = solver(problem, planner, limit)
-    lines.append(f"  -> {o.status} in {o.seconds:.2f} s")
     call = Call(
         0,
         what,
@@ -264,11 +312,12 @@ def _verify(
         o.planner or planner.name,
         "repair",
     )
+    line = f"  -> {o.status} in {o.seconds:.2f} s"
     if o.status != "solved" or o.plan is None:
-        return None, call, lines
+        return None, call, line
     if not o.plan and states:
-        return None, call, lines  # the goal holds at the start because of the change
-    return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call, lines
+        return None, call, line  # the goal holds at the start because of the change
+    return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call, line
 
 
 def _done(value) -> Future:
