@@ -255,7 +255,7 @@ class _Checks:
         """The oldest check's candidate, repair and call; its progress line said."""
         cand, future = self.running.popleft()
         repair, call, line = future.result()
-        side = f": {describe(cand)}" if self.width > 1 else ""
+        side = f" [{describe(cand)}]" if self.width > 1 else ""  # which one, side by side
         self.progress(line + side)
         return cand, repair, call
 
