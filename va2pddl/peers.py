@@ -112,11 +112,7 @@ def mirrored(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:
     whose facts have their twin too: roads and links both ways (`road(a, b)` beside
     `road(b, a)`), sokoban's `MOVE-DIR(pos-2-4, pos-2-3, dir-up)` beside
     `MOVE-DIR(pos-2-3, pos-2-4, dir-down)`, pegsol's `IN-LINE` read backwards (_twins)."""
-    assert task.problem is not None
-    facts: dict[str, set[tuple[str, ...]]] = {}
-    for f in task.problem.init:
-        facts.setdefault(f.pred, set()).add(tuple(t.name for t in f.args))
-    twins = {p: _twins(rows) for p, rows in facts.items()}
+    twins = {p: _twins(rows) for p, rows in _rows(task).items()}
     return tuple(
         a for a in atoms if a.pred in twins and tuple(t.name for t in a.args) in twins[a.pred]
     )
@@ -128,17 +124,22 @@ def missing_twins(task: Task, preds: set[str]) -> tuple[Atom, ...]:
     beside `MOVE-DIR(pos-3-6, pos-2-6, dir-left)`, found without a grounding of an action
     (the near misses of a predicate that alone relates an action's parameters are too
     many to list)."""
-    assert task.problem is not None
-    facts: dict[str, set[tuple[str, ...]]] = {}
-    for f in task.problem.init:
-        if f.pred in preds:
-            facts.setdefault(f.pred, set()).add(tuple(t.name for t in f.args))
+    facts = {p: rows for p, rows in _rows(task).items() if p in preds}
     out: list[Atom] = []
     for pred in sorted(facts):
         lacking = sorted(_lacking(facts[pred]))
         if len(lacking) <= MAX_TWINS:
             out += [Atom(pred, tuple(Const(a) for a in args)) for args in lacking]
     return tuple(out)
+
+
+def _rows(task: Task) -> dict[str, set[tuple[str, ...]]]:
+    """The initial facts of each predicate, as tuples of their arguments' names."""
+    assert task.problem is not None
+    facts: dict[str, set[tuple[str, ...]]] = {}
+    for f in task.problem.init:
+        facts.setdefault(f.pred, set()).add(tuple(t.name for t in f.args))
+    return facts
 
 
 def _twins(rows: set[tuple[str, ...]]) -> set[tuple[str, ...]]:

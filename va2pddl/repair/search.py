@@ -137,11 +137,15 @@ def search(
     # calls kept for the fallbacks, should the main candidates give no repair
     spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
     skipped = 0  # main candidates passed over to leave the fallbacks their calls
-    made = 0  # checks started
     checks = _Checks(max(1, bounds.jobs if not planner.members else 1), progress)
 
     def enough() -> bool:
         return len(found) >= bounds.want
+
+    def made() -> int:
+        """The checks answered with a call, and those running: a check answered without
+        one (the goal holds at the start with it, or no time was left) is not counted."""
+        return len(calls) + len(checks.running)
 
     def covered(cand: Candidate) -> bool:
         """A repair with a part of these changes works already."""
@@ -151,11 +155,8 @@ def search(
         """The oldest running check's answer, taken as the search one at a time takes it:
         a check started beside one that then gave the last wanted repair counts as a call,
         and its repair is dropped."""
-        nonlocal made
         cand, repair, call = checks.oldest()
-        if call is None:
-            made -= 1  # not tried after all: the goal holds at the start with it
-        else:
+        if call is not None:
             calls.append(call)
         if repair is not None and not (enough() or covered(cand)):
             # a repair that a later one (a fallback) holds a part of is not minimal
@@ -173,19 +174,19 @@ def search(
                 i += 1
                 continue
             left = max(deadline - time.perf_counter(), 0.0)
-            if made >= bounds.max_calls or left <= 0:
+            if made() >= bounds.max_calls or left <= 0:
                 if checks.running:  # a running check may yet end the search: wait for it
                     settle()
                     continue
                 cut = (
-                    f"{made} repair calls made (--repairs)"
-                    if made >= bounds.max_calls
+                    f"{made()} repair calls made (--repairs)"
+                    if made() >= bounds.max_calls
                     else f"the repair time of {bounds.seconds:.1f} s ran out (--repair-time, or "
                     "what --timeout left)"
                 )
                 cut += f"; {len(cands) - i + skipped} candidates untried"
                 break
-            if spare and not found and i < len(main) and made >= bounds.max_calls - spare:
+            if spare and not found and i < len(main) and made() >= bounds.max_calls - spare:
                 if checks.running:  # only where no running check gives a repair
                     settle()
                     continue
@@ -198,7 +199,6 @@ def search(
                 settle()
                 continue
             checks.start(cand, _verify, task, goal, cand, solver, planner, deadline, bounds)
-            made += 1
             i += 1
         while checks.running:
             settle()
