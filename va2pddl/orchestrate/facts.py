@@ -183,10 +183,9 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
             continue
         o = _call(c, atoms, tag)
         tried |= set(atoms)
-        if nested or one is None:
+        if nested or one is None or o.status == "solved":
             one = o
         if o.status == "solved" or (nested and o.status != "unsolvable"):
-            one = o
             break  # a plan, or a try that ran out: one with more candidates fares no better
     assert one is not None  # the near misses, or else the lacking twins, are some tier's
     if one.status == "solved":
