@@ -14,15 +14,15 @@ ROOMS = ROOT / "templates" / "rooms"
 
 PROBE = """
 import sys
-from va2pddl.cli import main
+from va2pddl.cli import run
 sys.argv = ["va2pddl", *sys.argv[1:]]
 try:
-    main()
+    run()
 except SystemExit as e:
     code = e.code
 from va2pddl.engines import deferred  # its stand-in for ConfigSpace is no import of it
 heavy = sorted(m for m in sys.modules if m.split(".")[0] in ("unified_planning", "networkx",
-    "ConfigSpace", "scipy", "pydantic") and (m != "ConfigSpace" or deferred.loaded()))
+    "ConfigSpace", "scipy", "pydantic") and (m not in deferred.DEFERRED or deferred.loaded(m)))
 print("HEAVY:" + ",".join(heavy), file=sys.stderr)
 """
 
@@ -93,6 +93,36 @@ def test_a_command_that_plans_loads_no_configspace_yet_ups_use_of_it_works(tmp_p
     assert "unified_planning.engines.engine" in heavy and "scipy" not in heavy, heavy
     assert "LOADED:False" in r.stderr
     assert "USED:ConfigSpace.configuration_space True True" in r.stderr, r.stderr
+    assert "doorStatus(door12, opened)" in r.stdout, r.stdout
+
+
+def test_a_command_that_plans_loads_no_networkx_yet_ups_use_of_it_works(tmp_path):
+    """UP's model and plans import networkx for the causal graph and partial-order plans,
+    which no command asks for: the CLI defers it too (engines/deferred.py), and UP's uses
+    of it still get real graphs, which load it."""
+    args = ["explain", str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")]
+    probe = PROBE + (
+        "print('NX:' + str(deferred.loaded('networkx')), file=sys.stderr)\n"
+        "import networkx\n"
+        "from unified_planning.shortcuts import Problem, InstantaneousAction, Fluent, BoolType\n"
+        "from unified_planning.plans import SequentialPlan, PlanKind\n"
+        "from unified_planning.model import generate_causal_graph\n"
+        "from unified_planning.plans.plan import ActionInstance\n"
+        "p = Problem('p'); f = Fluent('f', BoolType())\n"
+        "p.add_fluent(f, default_initial_value=False)\n"
+        "a = InstantaneousAction('a'); a.add_effect(f, True); p.add_action(a); p.add_goal(f)\n"
+        "graph, _ = generate_causal_graph(p)\n"
+        "order = SequentialPlan([ActionInstance(a)]).convert_to(PlanKind.PARTIAL_ORDER_PLAN, p)\n"
+        "print('GRAPH:' + str(isinstance(graph, networkx.DiGraph)) + ' '\n"
+        "    + str(type(graph) is networkx.DiGraph) + ' ' + str(len(order.get_adjacency_list))\n"
+        "    + ' ' + str(deferred.loaded('networkx')), file=sys.stderr)\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 0, r.stderr
+    assert "NX:False" in r.stderr, r.stderr
+    assert "GRAPH:True True 1 True" in r.stderr, r.stderr
     assert "doorStatus(door12, opened)" in r.stdout, r.stdout
 
 

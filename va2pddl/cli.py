@@ -28,6 +28,7 @@ from .engines import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS
 from .engines.deferred import defer
 from .engines.registry import describe
 from .errors import ExitCode, Va2pddlError
+from .fast_exit import finish
 from .model import FULL, SEMI, features
 from .pddl.files import write_atomically
 from .service.limits import Limits
@@ -679,13 +680,24 @@ def _interrupt(signum, _frame):
     raise KeyboardInterrupt(f"signal {signum}")
 
 
-def main() -> None:
-    """Console entry point. SIGTERM is an interrupt, so that the planner processes (each in
-    its own session) are killed on the way out, not left running. ConfigSpace, which UP's
-    engines import and no command uses, is loaded only if used (engines/deferred.py)."""
+def run() -> None:
+    """The command line, ended by typer's SystemExit. SIGTERM is an interrupt, so that the
+    planner processes (each in its own session) are killed on the way out, not left
+    running. ConfigSpace, which UP's engines import and no command uses, is loaded only if
+    used (engines/deferred.py)."""
     signal.signal(signal.SIGTERM, _interrupt)
     defer()
     app()
+
+
+def main() -> None:
+    """Console entry point: `run`, and the process ends without the interpreter's teardown
+    of its modules (fast_exit.py)."""
+    try:
+        run()
+    except SystemExit as stop:
+        finish(stop.code)
+    finish(0)
 
 
 # the benchmark commands, on the same app (they import it from here)
