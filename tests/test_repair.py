@@ -183,6 +183,20 @@ def test_the_fallbacks_are_tried_after_a_main_repair_and_rank_after_it():
     assert [x.changes for x in r.found] == [undo, make]
 
 
+def test_the_initial_facts_of_a_lack_are_tried_third_at_the_latest():
+    """Ranked by size, a lack's initial facts come after every effect and new action for
+    it, and a fact the task left out could go unchecked within the calls' bound (grid
+    without locked(node2-3) had seven effects first); they are moved up to the third."""
+    task = api.load(GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem_nowhere.pddl")
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball3", "roomA")])
+    main, _ = tiers(run, task, vset)
+    fact = (Change("add_fact", "init", _atom("at", "Ball3", "roomA")),)
+    assert main.index(fact) == 2, main
+    assert [c[0].kind for c in main[:2]] == ["add_action", "add_effect"]
+    assert len(main) > 3 and main[3][0].kind == "add_effect"  # the other effects after it
+
+
 def test_a_literal_no_action_makes_false_is_answered_by_deletes_and_a_removed_fact():
     task = api.load(*NO_DROP)
     vset = _vset(task)

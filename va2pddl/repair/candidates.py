@@ -35,7 +35,8 @@ the facts as effects); a goal atom of the goal subset dropped. Where calls prove
 one static fact gives a plan (Run.ruled_out), no single static fact of a predicate that
 the proof covers is a candidate (missing_facts.covered).
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
-an action whose step in the plan already binds the atom's arguments first.
+an action whose step in the plan already binds the atom's arguments first; the initial
+facts of every lack at once are moved up to the third place (LACK_FACTS_AT).
 """
 
 from __future__ import annotations
@@ -62,6 +63,8 @@ MAX_COMBINATIONS = 200
 MAX_GROUNDINGS = 50
 #: the effects of actions that only delete tried for one literal of a layout, at most
 IDLE_EFFECTS = 2
+#: the place in the rank, at the latest, of the initial facts of every lack at once
+LACK_FACTS_AT = 2
 _ORDER = {ADD_EFFECT: 0, ADD_ACTION: 0, ADD_FACT: 1, REMOVE_FACT: 1, REMOVE_GOAL: 2}
 
 
@@ -107,7 +110,7 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     out += [(c,) for c in _init_changes(list(lost), init, goal, goal_last=True)]
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
         out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
-    main = list(dict.fromkeys(_ranked(out)))
+    main = _lack_facts_early(list(dict.fromkeys(_ranked(out))), lacking, init, goal)
     reach = _out_of_reach(run, task)
     rest: list[Candidate] = [(c,) for lit in reach for c in undoing(task, lit)]
     # a lack of action has them among its main candidates already, bound to its atoms
@@ -168,6 +171,22 @@ def _grouped(lits: list[Literal]) -> list[list[Literal]]:
         atom = atom_of(lit)
         groups.setdefault((atom.pred, isinstance(lit, Atom)), []).append(lit)
     return list(groups.values())
+
+
+def _lack_facts_early(
+    main: list[Candidate], lacking: list[Literal], init: set[Atom], goal
+) -> list[Candidate]:
+    """The initial facts of every lack of action at once, moved up to the place
+    LACK_FACTS_AT of the main candidates (or put there, where the combinations' bound
+    left them out). Ranked by size, they come after every effect and new action of a
+    lack, and a fact that the task left out (grid without locked(node2-3), where
+    seven effects on other actions rank first) was never checked within the calls'
+    bound; one check tells whether the literals at the start are enough."""
+    facts = tuple(_init_changes(lacking, init, goal))
+    if not facts:
+        return main
+    rest = [c for c in main if c != facts]
+    return rest[:LACK_FACTS_AT] + [facts] + rest[LACK_FACTS_AT:]
 
 
 def _init_changes(
