@@ -21,7 +21,7 @@ from va2pddl.ground_kinds import ground_kinds as split_kinds
 from va2pddl.orchestrate import Run
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
-from va2pddl.repair.schema import unbalanced
+from va2pddl.repair.schema import effects, unbalanced
 from va2pddl.static_check import Finding
 
 from .conftest import TEMPLATES, load, template
@@ -765,6 +765,22 @@ def test_an_unbalanced_action_is_a_fallback_for_a_layout(tmp_path):
         assert bool(found) == offered
         assert any(str(c.literal) == "at(v,b)" for c in found) == offered
         assert any(c.kind == "add_effect" for m in main for c in m) == offered
+
+
+def test_a_lost_add_effect_is_first_put_back_over_the_term_a_static_fact_relates(tmp_path):
+    # drive without `at ?v ?b`, and with a spare place ?c before ?b: the deleted at(?v, ?a)
+    # comes back over ?b, which road(?a, ?b) relates to ?a, before ?c, both as a fallback
+    # (unbalanced) and as the effect that a lack of `at` suggests (effects)
+    text = (ROADS / "domain.pddl").read_text(encoding="utf-8")
+    text = text.replace("(not (at ?v ?a)) (at ?v ?b)", "(not (at ?v ?a))")
+    text = text.replace("(?v - vehicle ?a ?b - place)", "(?v - vehicle ?a ?c ?b - place)")
+    (tmp_path / "domain.pddl").write_text(text)
+    task = api.load(tmp_path / "domain.pddl", ROADS / "problem.pddl")
+    back = [str(c.literal) for c in unbalanced(task, "at") if c.where == "drive"]
+    assert back[:2] == ["at(v,b)", "at(v,c)"], back
+    made = [str(c.literal) for c in effects(task, [], _atom("at", "van1", "farm"))]
+    made = [m for m in made if m.startswith("at(v,")]
+    assert made[:2] == ["at(v,b)", "at(v,c)"], made
 
 
 def test_no_repair_search_with_repairs_0(runner):

@@ -73,7 +73,7 @@ def effects(task: Task, steps, lit: Literal) -> list[Change]:
     where = roles(task)
     pred = task.domain.by_name.get(atom.pred)
     consts = _constants(task)
-    scored: list[tuple[int, int, int, Change]] = []
+    scored: list[tuple[int, int, int, int, Change]] = []
     for n, a in enumerate(task.domain.actions):
         kinds = param_kinds(a, task)
         options: list[list[Var | Const | None]] = []
@@ -97,9 +97,38 @@ def effects(task: Task, steps, lit: Literal) -> list[Change]:
                 for s in steps
                 if s.action == a.name
             )
-            scored.append((change.size, -min(match, 1), n, change))
-    scored.sort(key=lambda t: t[:3])
+            paired = _replaces_deleted(a, task, change.literal)
+            scored.append((change.size, -min(match, 1), -paired, n, change))
+    scored.sort(key=lambda t: t[:4])
     return [c for *_k, c in scored]
+
+
+def _replaces_deleted(a: Action, task: Task, lit: Literal) -> bool:
+    """Whether the added atom is one that `a` deletes with one term replaced by a term
+    that a static precondition of `a` relates to it: board deletes passengers(?lift, ?n1)
+    and needs next(?n1, ?n2), so its lost add effect is passengers(?lift, ?n2), not
+    passengers(?lift, ?f); a push that leaves at(?p, ?from) arrives at(?p, ?to)."""
+    if not isinstance(lit, Atom):
+        return False
+    for e in a.effects:
+        if not (
+            isinstance(e, Del) and e.atom.pred == lit.pred and len(e.atom.args) == len(lit.args)
+        ):
+            continue
+        differ = [(x, y) for x, y in zip(e.atom.args, lit.args, strict=True) if x != y]
+        if len(differ) == 1 and _linked(a, task, *differ[0]):
+            return True
+    return False
+
+
+def _linked(a: Action, task: Task, t, u) -> bool:
+    """Whether a static precondition atom of `a` names both terms (next(?n1, ?n2))."""
+    static = {p.name for p in task.domain.predicates if p.static}
+    return any(
+        x.pred in static and t in x.args and u in x.args
+        for x, positive in atoms_of(a.precondition)
+        if positive
+    )
 
 
 def _consistent(binding, atom: Atom) -> bool:
@@ -245,7 +274,7 @@ def unbalanced(task: Task, pred: str) -> list[Change]:
     if made != {True, False}:
         return []
     where = roles(task)
-    out: list[tuple[bool, Change]] = []
+    out: list[tuple[tuple[bool, bool], Change]] = []
     for a in task.domain.actions:
         if any(isinstance(e, When) for e in a.effects):
             continue
@@ -265,9 +294,10 @@ def unbalanced(task: Task, pred: str) -> list[Change]:
                     atom = Atom(pred, (*d.args[:i], u, *d.args[i + 1 :]))
                     change = _effect_change(a, atom, True, atom.args, None)
                     if change is not None:
-                        out.append((type(t) is not type(u), change))
-    # a parameter for a parameter, a constant for a constant first
-    return list(dict.fromkeys(c for _other, c in sorted(out, key=lambda x: x[0])))
+                        out.append(((not _linked(a, task, t, u), type(t) is not type(u)), change))
+    # a term that a static precondition relates to the one replaced first (_linked), then
+    # a parameter for a parameter, a constant for a constant
+    return list(dict.fromkeys(c for _key, c in sorted(out, key=lambda x: x[0])))
 
 
 def _terms(a: Action) -> list[Var | Const]:
