@@ -21,6 +21,7 @@ from va2pddl.ground_kinds import ground_kinds as split_kinds
 from va2pddl.orchestrate import Run
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
+from va2pddl.repair.left_out import left_out
 from va2pddl.repair.schema import effects, unbalanced
 from va2pddl.static_check import Finding
 
@@ -781,6 +782,35 @@ def test_a_lost_add_effect_is_first_put_back_over_the_term_a_static_fact_relates
     made = [str(c.literal) for c in effects(task, [], _atom("at", "van1", "farm"))]
     made = [m for m in made if m.startswith("at(v,")]
     assert made[:2] == ["at(v,b)", "at(v,c)"], made
+
+
+TOUR = """(define (domain tour) (:requirements :strips)
+  (:predicates (link ?a ?b) (here ?a) (seen ?a))
+  (:action go :parameters (?a ?b) :precondition (and (here ?a) (link ?a ?b))
+    :effect (and (here ?b) (not (here ?a)) (seen ?b))))"""
+
+
+def test_a_predicate_that_holds_nowhere_gets_the_fact_the_atoms_added_beside_it_give(tmp_path):
+    # no `here` fact at all (the walker is nowhere); `go` adds here(?b) and seen(?b), and
+    # seen(c) holds at the start: here(c) is what the actions would have left
+    (tmp_path / "domain.pddl").write_text(TOUR)
+    problem = tmp_path / "problem.pddl"
+    problem.write_text(
+        "(define (problem t) (:domain tour) (:objects a b c)"
+        " (:init (link a b) (link b a) (link b c) (link c b) (seen c))"
+        " (:goal (and (seen a) (seen b))))"
+    )
+    task = api.load(tmp_path / "domain.pddl", problem)
+    assert left_out(task, [_atom("here", "a")]) == [_atom("here", "c")]
+    assert left_out(task, [Not(_atom("here", "a"))]) == []  # a false literal asks no fact
+    # with the real planners: the first repair is that fact
+    e = api.explain(task)
+    assert e.status != "solved" and e.repairs, e.text
+    first = [(c.kind, str(c.literal)) for c in e.repairs[0].changes]
+    assert first == [("add_fact", "here(c)")], e.text
+    # where a fact of the predicate holds, it offers nothing
+    problem.write_text(problem.read_text().replace("(seen c)", "(seen c) (here b)"))
+    assert left_out(api.load(tmp_path / "domain.pddl", problem), [_atom("here", "a")]) == []
 
 
 def test_no_repair_search_with_repairs_0(runner):

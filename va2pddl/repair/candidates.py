@@ -20,8 +20,11 @@ found a plan with it (search.py). Where they come from:
 - a static precondition unmet: for atoms that cannot hold at once, first each one that a
   binding of the others grounds; then its static facts added, a variable in them filled
   with the objects that fit;
-- any cause: initial facts that an object the explanation names lacks where its peers
-  have them (va2pddl/peers.py: a node that is no `place`, a truck that is nowhere);
+- any cause: where the initial state holds no atom of a predicate that a cause needs
+  true, the facts that the atoms added beside it ground (left_out.py: a robot nowhere is
+  put where `visited` says it was); initial facts that an object the explanation names
+  lacks where its peers have them (va2pddl/peers.py: a node that is no `place`, a truck
+  that is nowhere);
 - the static fact whose addition gave a plan after the verdict (orchestrate/facts.py).
 Fallbacks, tried after the main candidates while fewer than the wanted repairs are found
 (search.py): where a static precondition is
@@ -51,6 +54,7 @@ from ..peers import mirrored, missing_facts, odd
 from ..static_check import Finding, fill, static_join
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
+from .left_out import left_out
 from .schema import effects, fits, idle, new_action, param_kinds, roles, unbalanced, undoing
 
 Literal = Atom | Not
@@ -108,6 +112,9 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         out += _idle_options(task, steps, [*layout, *subgoals])
     lost = missing_facts(task, _cause_objects(run, lits))
     out += [(c,) for c in _init_changes(list(lost), init, goal, goal_last=True)]
+    # a predicate of which the initial state holds nothing: the groundings that the atoms
+    # added beside it give, before the layout's own atoms (left_out.py)
+    out = [(Change(ADD_FACT, "init", x),) for x in left_out(task, [*lacking, *layout])] + out
     if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
         out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = _lack_facts_early(list(dict.fromkeys(_ranked(out))), lacking, init, goal)
