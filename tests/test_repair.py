@@ -28,6 +28,7 @@ from va2pddl.static_check import Finding
 from .conftest import TEMPLATES, load, template
 
 SEARCH = importlib.import_module("va2pddl.repair.search")
+CANDIDATES = importlib.import_module("va2pddl.repair.candidates")
 
 GRIPPER = TEMPLATES / "pddl" / "gripper"
 NO_DROP = (GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem.pddl")
@@ -184,18 +185,32 @@ def test_the_fallbacks_are_tried_after_a_main_repair_and_rank_after_it():
     assert [x.changes for x in r.found] == [undo, make]
 
 
-def test_the_initial_facts_of_a_lack_are_tried_third_at_the_latest():
-    """Ranked by size, a lack's initial facts come after every effect and new action for
-    it, and a fact the task left out could go unchecked within the calls' bound (grid
-    without locked(node2-3) had seven effects first); they are moved up to the third."""
+def test_the_initial_facts_of_a_lack_keep_an_earlier_place():
+    """gripper without drop, Ball3 nowhere: the fact ranks second (move's effects need a
+    new parameter, so they are larger); moving the facts up never moves them down."""
     task = api.load(GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem_nowhere.pddl")
     vset = _vset(task)
     run = _lack_run(task, vset, [_atom("at", "Ball3", "roomA")])
     main, _ = tiers(run, task, vset)
     fact = (Change("add_fact", "init", _atom("at", "Ball3", "roomA")),)
-    assert main.index(fact) == 2, main
-    assert [c[0].kind for c in main[:2]] == ["add_action", "add_effect"]
-    assert len(main) > 3 and main[3][0].kind == "add_effect"  # the other effects after it
+    assert main.index(fact) == 1, main
+    assert [c[0].kind for c in main] == ["add_action", "add_fact", "add_effect", "add_effect"]
+
+
+def test_the_initial_facts_of_a_lack_are_tried_third_at_the_latest_and_once():
+    """Ranked by size, a lack's initial facts come after every effect and new action of
+    their size, and a fact the task left out could go unchecked within the calls' bound
+    (grid without locked(node2-3) had seven effects first): they are moved up to the
+    third place, found in whatever order the combinations made them, and not repeated."""
+    lacking = [_atom("p", "a"), _atom("q", "b")]
+    facts = [Change("add_fact", "init", x) for x in lacking]
+    effect = (Change("add_effect", "act", _atom("p", "a")),)
+    early = [tuple(reversed(facts)), effect]  # the same facts, made in another order
+    assert CANDIDATES._lack_facts_early(early, lacking, set(), set()) == early
+    late = [effect] * 3 + [(Change("add_effect", "other", x),) for x in lacking]
+    late = [*dict.fromkeys(late), tuple(reversed(facts))]
+    moved = CANDIDATES._lack_facts_early(late, lacking, set(), set())
+    assert moved.index(tuple(reversed(facts))) == 2 and len(moved) == len(late)
 
 
 def test_a_literal_no_action_makes_false_is_answered_by_deletes_and_a_removed_fact():

@@ -192,8 +192,11 @@ def _lack_facts_early(
     facts = tuple(_init_changes(lacking, init, goal))
     if not facts:
         return main
-    rest = [c for c in main if c != facts]
-    return rest[:LACK_FACTS_AT] + [facts] + rest[LACK_FACTS_AT:]
+    at = next((i for i, c in enumerate(main) if set(c) == set(facts)), None)
+    if at is not None and at <= LACK_FACTS_AT:
+        return main  # early enough already
+    rest = [c for i, c in enumerate(main) if i != at]
+    return rest[:LACK_FACTS_AT] + [main[at] if at is not None else facts] + rest[LACK_FACTS_AT:]
 
 
 def _init_changes(
