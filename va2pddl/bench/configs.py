@@ -33,7 +33,7 @@ CONFIGS: dict[str, Config] = {
             "greedy",
             "fd-greedy",
             "naive",
-            "FD greedy h^FF (real and unit costs in turn) at every stage, every virtual action",
+            "FD greedy h^FF on the real costs at every stage, every virtual action",
         ),
         Config(
             "default",

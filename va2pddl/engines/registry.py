@@ -104,17 +104,11 @@ PLANNERS: dict[str, Planner] = {
             (
                 (
                     "fast_downward_search_config",
-                    # two queues taken in turn: h^FF on the real costs, which shuns the
-                    # costly virtual actions, and h^FF on unit costs, which does not
-                    # search the whole normal state space before it trusts a virtual
-                    # step (benchmarks/RESULTS.md, "Two queues")
-                    "let(hff,ff(),let(hone,eval_modify_costs(ff(),cost_type=one),"
-                    "lazy_greedy([hff,hone],preferred=[hff,hone],reopen_closed=false)))",
+                    "let(hff,ff(),lazy_greedy([hff],preferred=[hff],reopen_closed=false))",
                 ),
             ),
-            note="Fast Downward greedy best-first, h^FF on the real costs and on unit costs "
-            "in turn: satisficing; the first shuns costly (virtual) actions, the second keeps "
-            "it from searching the whole task before it takes one",
+            note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
+            "but it steers clear of costly (virtual) actions",
             shared_translate_options=(SKIP_REORDERING,),
         ),
         Planner(
