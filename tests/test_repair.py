@@ -670,6 +670,32 @@ def test_two_calls_are_kept_for_the_fallbacks_while_no_repair_is_found():
     assert r.cut is not None and "kept for the fallbacks" in r.cut
 
 
+def test_a_repair_of_facts_alone_leaves_the_fallbacks_their_calls():
+    """Ball3 nowhere and no drop: the fact at(Ball3, roomA) gives a plan, and so does the
+    fallback make_at. The fact changes only the initial state, so the fallback keeps its
+    call: of 3, undo_pick and the fact, then make_at (not move's effect)."""
+    task = api.load(GRIPPER / "domain_no_drop.pddl", GRIPPER / "problem_nowhere.pddl")
+    vset = _vset(task)
+    run = _lack_run(task, vset, [_atom("at", "Ball3", "roomA")])
+    main, fallbacks = tiers(run, task, vset)
+    assert [c[0].kind for c in main[:2]] == ["add_action", "add_fact"] and fallbacks
+
+    def solver(problem, planner, timeout):
+        seen.append(sorted(a.name for a in problem.actions))
+        placed = any(
+            str(k) == "at(Ball3, roomA)" and v.is_true() for k, v in problem.initial_values.items()
+        )
+        if placed or any(a.name.startswith("make_at") for a in problem.actions):
+            return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),))
+        return Outcome("unsolvable", planner.name)
+
+    seen: list = []
+    r = search(run, task, vset, solver, PLANNERS["fast-downward"], Bounds(3, 60))
+    assert len(seen) == 3 and "make_at" in seen[2], seen
+    kinds = sorted(c.kind for f in r.found for c in f.changes)
+    assert kinds == ["add_action", "add_fact"], r.found
+
+
 def test_no_search_for_a_solved_task_or_with_repairs_off():
     task = api.load(*NO_BALL)
     vset = _vset(task)

@@ -39,7 +39,7 @@ from ..orchestrate import Call, Run, Solver
 from ..pddl.build import to_up
 from ..virtual import VirtualSet
 from .candidates import Candidate, rank, tiers
-from .changes import ADD_EFFECT, Change, apply, describe
+from .changes import ADD_EFFECT, ADD_FACT, REMOVE_FACT, Change, apply, describe
 from .schema import idle
 
 
@@ -134,7 +134,9 @@ def search(
     found: list[Repair] = []
     calls: list[Call] = []
     cut = None
-    # calls kept for the fallbacks, should the main candidates give no repair
+    # calls kept for the fallbacks, should the main candidates give no repair that changes
+    # more than the initial state (the facts of a lack put its literal in place, and the
+    # missing action may still be a fallback: airport without a move gets make_at-segment)
     spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
     skipped = 0  # main candidates passed over to leave the fallbacks their calls
     checks = _Checks(max(1, bounds.jobs if not planner.members else 1), progress)
@@ -146,6 +148,10 @@ def search(
         """The checks answered with a call, and those running: a check answered without
         one (the goal holds at the start with it, or no time was left) is not counted."""
         return len(calls) + len(checks.running)
+
+    def model_found() -> bool:
+        """Whether a repair found changes the domain or the goal, not only the facts."""
+        return any(c.kind not in (ADD_FACT, REMOVE_FACT) for r in found for c in r.changes)
 
     def covered(cand: Candidate) -> bool:
         """A repair with a part of these changes works already."""
@@ -186,7 +192,7 @@ def search(
                 )
                 cut += f"; {len(cands) - i + skipped} candidates untried"
                 break
-            if spare and not found and i < len(main) and made() >= bounds.max_calls - spare:
+            if spare and not model_found() and i < len(main) and made() >= bounds.max_calls - spare:
                 if checks.running:  # only where no running check gives a repair
                     settle()
                     continue
