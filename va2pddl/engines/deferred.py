@@ -72,12 +72,14 @@ def _defer(name: str) -> bool:
 
 
 def settle() -> None:
-    """Take each stand-in out of sys.modules once UP's modules have bound it: from here on
-    `import ConfigSpace` (or `import ConfigSpace.api`) is the real import. A submodule
+    """Take each stand-in out of sys.modules once UP's modules have bound it, or once UP's
+    engines are in (a UP module that binds it after that gets the real package): from here
+    on `import ConfigSpace` (or `import ConfigSpace.api`) is the real import. A submodule
     imported through the stand-in would run without the package's __init__."""
     with _lock:
         for name, (binders, _) in DEFERRED.items():
-            if all(b in sys.modules for b in binders) and _standing(name):
+            bound = ENGINE in sys.modules or all(b in sys.modules for b in binders)
+            if bound and _standing(name):
                 del sys.modules[name]
 
 
