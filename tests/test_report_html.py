@@ -92,6 +92,7 @@ def test_the_page_is_self_contained_and_renders(case2, tmp_path):
     assert not re.search(r"(src|href)=\"(https?:)?//", html) and "<script" not in html
     for text in ("layout problem", "trust: confirmed", "semi_e_robAt(room5)", "Repairs"):
         assert text in html
+    assert html.count("trust: confirmed") == 1  # in its box, not again in the text block
     page = tmp_path / "report.html"
     page.write_text(html)
     shot = tmp_path / "report.png"

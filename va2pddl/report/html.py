@@ -34,6 +34,11 @@ def _table(head: list[str], rows: list[list[str]], classes: list[str] | None = N
     return "".join(out) + "</table>"
 
 
+def _without_trust(text: str) -> str:
+    """The text report without its trust line, which the page shows in its own box."""
+    return "\n".join(ln for ln in text.splitlines() if not ln.startswith("trust: "))
+
+
 def as_html(e: Explanation, title: str = "va2pddl report") -> str:
     trust = next((ln for ln in e.text.splitlines() if ln.startswith("trust: ")), "")
     sure = e.confirmed and e.status != "unexplained"
@@ -41,7 +46,7 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         f"<h1>{escape(TITLES[e.status])}</h1>",
         f"<p>Stage {e.stage}, planner <code>{escape(e.planner)}</code>.</p>",
         f'<p class="trust{"" if sure else " unsure"}">{escape(trust or "trust: unknown")}</p>',
-        f"<pre>{escape(e.text)}</pre>",
+        f"<pre>{escape(_without_trust(e.text))}</pre>",
     ]
     if e.goal_list:
         body += ["<h2>The goal list: what needs what</h2>", needs_svg(e)]
