@@ -70,11 +70,22 @@ def test_explain_still_imports_up_and_plans(tmp_path):
     assert "unified_planning" in r.stderr.rsplit("HEAVY:", 1)[1]
 
 
+def _explain_case1(probe: str) -> subprocess.CompletedProcess[str]:
+    """The probe on `explain` of Case 1 in a fresh interpreter: it ends well, with the
+    explanation as ever."""
+    args = ["explain", str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")]
+    r = subprocess.run(
+        [sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 0, r.stderr
+    assert "doorStatus(door12, opened)" in r.stdout, r.stdout
+    return r
+
+
 def test_a_command_that_plans_loads_no_configspace_yet_ups_use_of_it_works(tmp_path):
     """UP's engines import ConfigSpace (and it scipy.stats) for one method that no command
     calls: the CLI defers it (engines/deferred.py), the explanation is the same, and the
     method still gets a real ConfigurationSpace, which loads it."""
-    args = ["explain", str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")]
     probe = PROBE + (
         "from va2pddl.engines import deferred\n"
         "print('LOADED:' + str(deferred.loaded()), file=sys.stderr)\n"
@@ -85,22 +96,17 @@ def test_a_command_that_plans_loads_no_configspace_yet_ups_use_of_it_works(tmp_p
         "    + str(isinstance(space, ConfigSpace.ConfigurationSpace))\n"
         "    + ' ' + str(deferred.loaded()), file=sys.stderr)\n"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=120
-    )
-    assert r.returncode == 0, r.stderr
+    r = _explain_case1(probe)
     heavy = r.stderr.rsplit("HEAVY:", 1)[1].split("\n", 1)[0].split(",")
     assert "unified_planning.engines.engine" in heavy and "scipy" not in heavy, heavy
     assert "LOADED:False" in r.stderr
     assert "USED:ConfigSpace.configuration_space True True" in r.stderr, r.stderr
-    assert "doorStatus(door12, opened)" in r.stdout, r.stdout
 
 
 def test_a_command_that_plans_loads_no_networkx_yet_ups_use_of_it_works(tmp_path):
     """UP's model and plans import networkx for the causal graph and partial-order plans,
     which no command asks for: the CLI defers it too (engines/deferred.py), and UP's uses
     of it still get real graphs, which load it."""
-    args = ["explain", str(ROOMS / "domain_no_open.va"), str(ROOMS / "case1.va")]
     probe = PROBE + (
         "print('NX:' + str(deferred.loaded('networkx')), file=sys.stderr)\n"
         "import networkx\n"
@@ -117,13 +123,9 @@ def test_a_command_that_plans_loads_no_networkx_yet_ups_use_of_it_works(tmp_path
         "    + str(type(graph) is networkx.DiGraph) + ' ' + str(len(order.get_adjacency_list))\n"
         "    + ' ' + str(deferred.loaded('networkx')), file=sys.stderr)\n"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", probe, *args], capture_output=True, text=True, timeout=120
-    )
-    assert r.returncode == 0, r.stderr
+    r = _explain_case1(probe)
     assert "NX:False" in r.stderr, r.stderr
     assert "GRAPH:True True 1 True" in r.stderr, r.stderr
-    assert "doorStatus(door12, opened)" in r.stdout, r.stdout
 
 
 def test_the_bench_worker_loads_no_configspace_either():
