@@ -31,8 +31,8 @@ from typing import Any
 NAME = "ConfigSpace"
 ENGINE = "unified_planning.engines.engine"  # the UP module that imports it
 NETWORKX = "networkx"
-#: each deferred package: the UP modules that bind it at import (all in: settle), and the
-#: names they read from it then
+#: each deferred package: the UP modules that bind it at import (one of them loaded
+#: already: not deferred), and the names they read from it then
 DEFERRED: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     NAME: ((ENGINE,), ("ConfigurationSpace",)),
     NETWORKX: (
@@ -44,7 +44,7 @@ DEFERRED: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
         ("DiGraph",),
     ),
 }
-_lock = threading.RLock()
+_lock = threading.Lock()
 
 
 def defer() -> bool:
@@ -72,14 +72,15 @@ def _defer(name: str) -> bool:
 
 
 def settle() -> None:
-    """Take each stand-in out of sys.modules once UP's modules have bound it, or once UP's
-    engines are in (a UP module that binds it after that gets the real package): from here
-    on `import ConfigSpace` (or `import ConfigSpace.api`) is the real import. A submodule
+    """Take each stand-in out of sys.modules once UP's engines are in, and with them the
+    modules that bind it (one that binds it later gets the real package): from here on
+    `import ConfigSpace` (or `import ConfigSpace.api`) is the real import. A submodule
     imported through the stand-in would run without the package's __init__."""
     with _lock:
-        for name, (binders, _) in DEFERRED.items():
-            bound = ENGINE in sys.modules or all(b in sys.modules for b in binders)
-            if bound and _standing(name):
+        if ENGINE not in sys.modules:
+            return
+        for name in DEFERRED:
+            if _standing(name):
                 del sys.modules[name]
 
 

@@ -34,8 +34,8 @@ def left_out(task: Task, lits: list[Literal]) -> list[Atom]:
         for a in task.domain.actions:
             adds = [e.atom for e in a.effects if isinstance(e, Add)]
             for made in (x for x in adds if x.pred == pred):
+                terms = set(made.args)
                 for beside in adds:
-                    terms = set(made.args)
                     if beside.pred == pred or not terms <= set(beside.args):
                         continue
                     for row in facts.get(beside.pred, {}):
