@@ -12,6 +12,12 @@ FAST_PLANNER = "fd-greedy"
 #: in FAST_PLANNER's place where up-symk is installed: fd-greedy beside SymK's prover
 FAST_PORTFOLIO = "greedy+symk"
 
+#: seconds after which a call of a planner with a `then` (fd-greedy) hands the rest of its
+#: time to that one (engines/switch.py): greedy best-first on the real costs can search the
+#: whole normal state space before it takes one costly virtual step (barman: past 60 s),
+#: where a second queue on unit costs finds the plan in half a second
+SWITCH_SECONDS = 10.0
+
 #: the goal-list calls share one translation (engines/sas.py) when pruning found at least
 #: this many atoms reachable: below it a translation per call costs little (a 100-room
 #: corridor has about 10,000) and the calls keep the per-call path that every explanation

@@ -61,6 +61,9 @@ class Planner:
     # The planner that takes this one's place in the fast mode where pruning finds at
     # least defaults.SHARE_ATOMS relaxed-reachable atoms (orchestrate/calls.py)
     large: str | None = None
+    # The planner that a call of this one which has not ended after defaults.SWITCH_SECONDS
+    # hands the rest of its time to (engines/switch.py)
+    then: str | None = None
 
     @property
     def uses_costs(self) -> bool:
@@ -108,7 +111,26 @@ PLANNERS: dict[str, Planner] = {
                 ),
             ),
             note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
-            "but it steers clear of costly (virtual) actions",
+            "but it steers clear of costly (virtual) actions; after 10 s without an end, "
+            "fd-greedy-2q takes the rest of the call's time",
+            shared_translate_options=(SKIP_REORDERING,),
+            then="fd-greedy-2q",
+        ),
+        Planner(
+            "fd-greedy-2q",
+            "fast-downward",
+            (
+                (
+                    "fast_downward_search_config",
+                    # two queues taken in turn: h^FF on the real costs, which shuns the
+                    # costly virtual actions, and h^FF on unit costs, which does not search
+                    # the whole normal state space before it takes a virtual step
+                    "let(hff,ff(),let(hone,eval_modify_costs(ff(),cost_type=one),"
+                    "lazy_greedy([hff,hone],preferred=[hff,hone],reopen_closed=false)))",
+                ),
+            ),
+            note="fd-greedy with a second queue, h^FF on unit costs, taken in turn with the "
+            "first: satisficing; where fd-greedy stalls on a plateau of the real costs",
             shared_translate_options=(SKIP_REORDERING,),
         ),
         Planner(

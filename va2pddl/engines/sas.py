@@ -92,6 +92,10 @@ class Translated:
             f"{'Atom' if positive else 'NegatedAtom'} {name}({', '.join(names)})"
         )
 
+    def has(self, literals: tuple[Literal, ...]) -> bool:
+        """Every literal is in this SAS task (else `search` answers None)."""
+        return all(self.literal(lit) is not None for lit in literals)
+
     def operator(self, g: Ground) -> str:
         """The SAS name line of a ground action."""
         w = self.writer

@@ -17,6 +17,7 @@ from ..pddl.build import SparseProblem, environment
 from . import deferred, up_inside
 from .outcome import Outcome, Step
 from .registry import AUTO_ORDER, DEFAULT_PLANNER, FEATURES, PLANNERS, Planner, engines_of
+from .switch import in_turn, led_by
 
 deferred.settle()  # UP's engines are imported: ConfigSpace is the real one from here on
 
@@ -85,11 +86,12 @@ def solve(problem: Problem, p: Planner, timeout: float | None = None) -> Outcome
     """Call planner `p` once on `problem`, within `timeout` seconds (None: no limit).
 
     A proof of no plan by a planner with `confirm_with` is checked by that planner in the
-    time left; if it disagrees, its answer is returned, with the reason.
+    time left; if it disagrees, its answer is returned, with the reason. A planner with a
+    `then` hands over to it after SWITCH_SECONDS (engines/switch.py).
     """
     if p.members:
         return race(problem, tuple(PLANNERS[m] for m in p.members), timeout)
-    outcome = _solve_once(problem, p, timeout)
+    outcome = in_turn(p, timeout, lambda q, limit: _solve_once(problem, q, limit))
     if outcome.status != "unsolvable" or p.confirm_with is None:
         return outcome
     left = None if timeout is None else max(timeout - outcome.seconds, 0.1)
@@ -144,7 +146,13 @@ def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) 
 
     def one(p: Planner) -> None:
         try:
-            done.put(_solve_once(problem, p, timeout, engines.__setitem__, over))
+            done.put(
+                in_turn(
+                    p,
+                    timeout,
+                    lambda q, limit: _solve_once(problem, q, limit, engines.__setitem__, over),
+                )
+            )
         except BaseException as e:  # a thread's error must reach the caller
             done.put(Outcome("error", p.name, reason=f"{type(e).__name__}: {e}"))
 
@@ -166,14 +174,15 @@ def race(problem: Problem, members: tuple[Planner, ...], timeout: float | None) 
         over.set()
         _stop_all(threads, engines)
     decided = next((o for o in answers.values() if _decides(o, members[0])), None)
-    o = decided or answers.get(members[0].name) or next(iter(answers.values()))
+    led = next((o for o in answers.values() if led_by(o, members[0])), None)
+    o = decided or led or next(iter(answers.values()))
     # the members ran at the same time: the planners' time is the longest of theirs
     inside = max(a.in_planner for a in answers.values())
     return replace(o, seconds=time.perf_counter() - start, in_planner=inside)
 
 
 def _decides(o: Outcome, first: Planner) -> bool:
-    return o.status == "unsolvable" or (o.status == "solved" and o.planner == first.name)
+    return o.status == "unsolvable" or (o.status == "solved" and led_by(o, first))
 
 
 def _stop_all(threads: list[threading.Thread], engines: dict[str, object]) -> None:

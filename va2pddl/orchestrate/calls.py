@@ -15,6 +15,7 @@ from unified_planning.model import Problem as UPProblem
 from ..defaults import MAX_CHECKS, ONE_STEP_SECONDS, SHARE_ATOMS
 from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import PLANNERS, Outcome, Planner, lead, sas
+from ..engines.switch import in_turn
 from ..errors import PlannerChoiceError
 from ..ground_kinds import blocked_atoms
 from ..model import FULL, SEMI, Action, Task
@@ -294,11 +295,19 @@ class Caller:
 
     def _searching(self, t: sas.Translated, literals, off: set[str]) -> Solver:
         """A solver that searches `t` for `literals` without the operators `off`, and
-        takes `solver` where the goal is not in `t`."""
+        takes `solver` where the goal is not in `t`; the portfolio's lead searches, and
+        hands over after SWITCH_SECONDS as a call of its own would (engines/switch.py)."""
 
         def solve(problem: UPProblem, p: Planner, limit: float | None) -> Outcome:
-            o = sas.search(t, problem, literals, off, lead(p), limit)
-            return self.solver(problem, p, limit) if o is None else o
+            if not t.has(literals):
+                return self.solver(problem, p, limit)
+
+            def once(q: Planner, within: float | None) -> Outcome:
+                o = sas.search(t, problem, literals, off, q, within)
+                assert o is not None  # t.has(literals)
+                return o
+
+            return in_turn(lead(p), limit, once)
 
         return solve
 
