@@ -19,6 +19,7 @@ from va2pddl.dsl.syntax import Add, Atom, Const, Del, Not, Var
 from va2pddl.engines import PLANNERS, Outcome, Step
 from va2pddl.ground_kinds import ground_kinds as split_kinds
 from va2pddl.orchestrate import Run
+from va2pddl.orchestrate.run import Missing
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
 from va2pddl.repair.left_out import left_out
@@ -358,6 +359,19 @@ def test_static_facts_proved_to_give_no_plan_alone_are_not_tried_again():
     one_road = [c for c in before if len(c) == 1 and c[0].kind == "add_fact"]
     assert one_road and all(c[0].literal.pred == "road" for c in one_road)
     assert after == [c for c in before if c not in one_road]
+
+
+def test_a_static_fact_the_fact_search_found_is_the_first_candidate():
+    # orchestrate/facts.py found a plan with road(depot, market) added: the repair search
+    # checks it first, before the effects of the lack that rank before a fact by kind
+    task, static = _no_road_into_market()
+    lack = replace(static, verdict="lack_of_action", no_action=(_atom("at", "van1", "market"),))
+    fact = _atom("road", "depot", "market")
+    main, _ = tiers(replace(lack, missing=Missing(fact, "fd-greedy")), task, _vset(task))
+    assert main[0] == (Change("add_fact", "init", fact),)
+    assert main.count(main[0]) == 1
+    without, _ = tiers(lack, task, _vset(task))
+    assert without[0] != main[0] and without[0][0].kind != "add_fact"
 
 
 def test_a_lack_with_blocked_achievers_first_tries_an_action_that_makes_the_block():

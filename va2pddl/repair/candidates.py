@@ -115,9 +115,13 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     # a predicate of which the initial state holds nothing: the groundings that the atoms
     # added beside it give, before the layout's own atoms (left_out.py)
     out = [(Change(ADD_FACT, "init", x),) for x in left_out(task, [*lacking, *layout])] + out
-    if run.missing is not None:  # a plan with it was found already (orchestrate/facts.py)
-        out.insert(0, (Change(ADD_FACT, "init", run.missing.fact),))
     main = _lack_facts_early(list(dict.fromkeys(_ranked(out))), lacking, init, goal)
+    if run.missing is not None:
+        # a plan with it was found already (orchestrate/facts.py): it is checked first, not
+        # ranked as a fact behind every effect of its size (tidybot without a goal place
+        # of an object named it, and eight effects of a lack took the calls before it)
+        known: Candidate = (Change(ADD_FACT, "init", run.missing.fact),)
+        main = [known, *(c for c in main if c != known)]
     reach = _out_of_reach(run, task)
     rest: list[Candidate] = [(c,) for lit in reach for c in undoing(task, lit)]
     # a lack of action has them among its main candidates already, bound to its atoms
