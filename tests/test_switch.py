@@ -5,15 +5,19 @@ then the real planners through engines.solve."""
 from __future__ import annotations
 
 import importlib.util
+from pathlib import Path
 
 import pytest
 
+from va2pddl import api
+from va2pddl.bench.flaws import variants
 from va2pddl.defaults import SWITCH_SECONDS
 from va2pddl.engines import PLANNERS, Outcome
 from va2pddl.engines import switch as switch_module
 from va2pddl.engines.solve import solve
 from va2pddl.engines.switch import in_turn, led_by
 from va2pddl.pddl.build import to_up
+from va2pddl.repair import Bounds
 
 from .conftest import load
 
@@ -88,3 +92,31 @@ def test_real_planners_switch_and_the_second_plan_validates(monkeypatch, name):
     assert o.status == "solved", o.reason
     assert o.planner == "fd-greedy-2q"
     assert "fd-greedy had not ended after 0.01 s" in o.reason
+
+
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
+BARMAN = SHARED / "solvable" / "barman-opt11-strips" / "pfile01-002"
+
+
+@pytest.mark.skipif(not BARMAN.is_dir(), reason="needs ../shared/benchmarks")
+def test_barman_without_shaked_is_explained_after_the_hand_over(tmp_path):
+    """Barman whose shake no longer adds shaked(?s): fd-greedy's stage-1 call on the real
+    costs ran past 60 s; after SWITCH_SECONDS fd-greedy-2q finds the plan with the full
+    virtual step, and the lack of an action making shaked(shaker1) true is the verdict."""
+    domain = (BARMAN / "domain.pddl").read_text()
+    problem = (BARMAN / "problem.pddl").read_text()
+    (v,) = [
+        v
+        for v in variants(domain, problem)["add_effect"]
+        if v.flaw["action"] == "shake" and v.flaw["predicate"] == "shaked"
+    ]
+    (tmp_path / "domain.pddl").write_text(v.domain)
+    (tmp_path / "problem.pddl").write_text(v.problem)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    e = api.explain(task, timeout=60, repair=Bounds(max_calls=0))
+    assert e.status == "lack_of_action", e.text
+    assert "shaked(shaker1)" in e.text
+    stage1 = [c for c in e.calls if c.stage == 1 and c.purpose == "stage"]
+    assert stage1 and stage1[0].planner == "fd-greedy-2q" and stage1[0].status == "solved"
+    assert stage1[0].seconds >= SWITCH_SECONDS
+    assert "fd-greedy-2q does not minimise cost" in e.text

@@ -54,7 +54,7 @@ def as_text(e: Explanation) -> str:
     repairs = sum(c.purpose == "repair" for c in calls)
     lines.append(
         f"planner calls: {len(calls)} ({checks} of them re-checks, {repairs} repair checks), "
-        f"{sum(c.seconds for c in calls):.2f} s"
+        f"{sum(c.seconds for c in calls):.2f} s summed over the calls"
     )
     return "\n".join(lines)
 
