@@ -23,7 +23,7 @@ from va2pddl.orchestrate.run import Missing
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
 from va2pddl.repair.left_out import left_out
-from va2pddl.repair.schema import effects, unbalanced
+from va2pddl.repair.schema import effects, partnered, unbalanced
 from va2pddl.static_check import Finding
 
 from .conftest import TEMPLATES, load, template
@@ -821,6 +821,67 @@ def test_an_unbalanced_action_is_a_fallback_for_a_layout(tmp_path):
         assert bool(found) == offered
         assert any(str(c.literal) == "at(v,b)" for c in found) == offered
         assert any(c.kind == "add_effect" for m in main for c in m) == offered
+
+
+JARS = """(define (domain jars)
+  (:requirements :strips :typing)
+  (:types jar liquid)
+  (:predicates (empty ?j - jar) (holds ?j - jar ?l - liquid) (clean ?j - jar))
+  (:action pour-in
+    :parameters (?j - jar ?l - liquid)
+    :precondition (and (empty ?j) (clean ?j))
+    :effect (and (not (empty ?j)) (not (clean ?j))))
+  (:action top-up
+    :parameters (?j ?k - jar ?l - liquid)
+    :precondition (and (holds ?k ?l) (empty ?j))
+    :effect (and (not (empty ?j)) (holds ?j ?l)))
+  (:action drain
+    :parameters (?j - jar ?l - liquid)
+    :precondition (holds ?j ?l)
+    :effect (and (not (holds ?j ?l)) (empty ?j))))
+"""
+JARS_PROBLEM = """(define (problem two-jars) (:domain jars)
+  (:objects j1 j2 - jar water - liquid)
+  (:init (empty j1) (empty j2) (clean j1) (clean j2))
+  (:goal (holds j2 water)))
+"""
+
+
+def _jars(tmp_path, domain: str = JARS):
+    (tmp_path / "domain.pddl").write_text(domain)
+    (tmp_path / "problem.pddl").write_text(JARS_PROBLEM)
+    return api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+
+
+def test_an_action_that_deletes_without_the_atom_the_others_add_beside_it_gets_it(tmp_path):
+    # pour-in deletes `empty ?j` and fills the jar with nothing, where top-up, the only
+    # other action that deletes an `empty` atom, adds holds(?j, ?l) over the same jar: the
+    # lost add effect, its liquid place taken by pour-in's own ?l
+    task = _jars(tmp_path)
+    (change,) = partnered(task, "empty")
+    assert (change.kind, change.where, str(change.literal)) == (
+        "add_effect",
+        "pour-in",
+        "holds(j,l)",
+    )
+    assert change.params == ()
+    assert partnered(task, "holds") == []  # drain alone deletes holds atoms
+    # offered for a layout that needs `empty` true, after the main candidates
+    run = Run("layout", 2, "test", reached_alone=(_atom("empty", "j1"),), goal_list=())
+    main, fallbacks = tiers(run, task, _vset(task))
+    assert (change,) in fallbacks and (change,) not in main
+
+
+def test_no_partnered_atom_where_another_action_deletes_without_it_too(tmp_path):
+    # a second action that empties `empty` and adds nothing: the other actions no longer
+    # all add holds beside the delete, so neither gets it
+    smash = """  (:action smash
+    :parameters (?j - jar)
+    :precondition (empty ?j)
+    :effect (not (empty ?j)))
+"""
+    task = _jars(tmp_path, JARS.replace("  (:action drain", smash + "  (:action drain"))
+    assert partnered(task, "empty") == []
 
 
 def test_a_lost_add_effect_is_first_put_back_over_the_term_a_static_fact_relates(tmp_path):

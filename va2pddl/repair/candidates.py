@@ -31,7 +31,10 @@ Fallbacks, tried after the main candidates while fewer than the wanted repairs a
 unmet, an action that undoes one making the opposite of a literal out of reach (the
 subgoal, and its achievers' needs); for each predicate that a layout or the literals out
 of reach need true, the deleted atom that an unbalanced action leaves unpaired, put back
-with another of its terms (schema.unbalanced); an unmet static fact as an effect; an action whose
+with another of its terms (schema.unbalanced); for each such predicate, the atom that
+every other action deleting one of its atoms adds over the same term, given to an action
+that deletes one and adds none (schema.partnered: barman's fill-shot deletes a shot's
+`empty` and fills it with nothing); an unmet static fact as an effect; an action whose
 only effect is a missing literal (the virtual action made a normal one; where a lack of
 action has blocked achievers, one that makes a blocking static atom comes first, before
 the facts as effects); a goal atom of the goal subset dropped. Where calls proved that no
@@ -55,7 +58,17 @@ from ..static_check import Finding, fill, static_join
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
 from .left_out import left_out
-from .schema import effects, fits, idle, new_action, param_kinds, roles, unbalanced, undoing
+from .schema import (
+    effects,
+    fits,
+    idle,
+    new_action,
+    param_kinds,
+    partnered,
+    roles,
+    unbalanced,
+    undoing,
+)
 
 Literal = Atom | Not
 Candidate = tuple[Change, ...]
@@ -127,6 +140,8 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     # a lack of action has them among its main candidates already, bound to its atoms
     made_true = [atom_of(x).pred for x in [*layout, *reach] if isinstance(x, Atom)]
     rest += [(c,) for p in dict.fromkeys(made_true) for c in unbalanced(task, p)]
+    # the atom that the other actions add beside such a delete (schema.partnered)
+    rest += [(c,) for p in dict.fromkeys(made_true) for c in partnered(task, p)]
     # the static atoms that block the achievers, as effects and as new actions' effects.
     # Where a lack of action has blocked achievers, an action that makes such an atom
     # lets the actions with the effect do it (grid without move: `at-robot` is static):

@@ -10,7 +10,7 @@ requirements of its dynamic atoms put there: a ground action with that object ca
 from __future__ import annotations
 
 from dataclasses import replace
-from itertools import product
+from itertools import islice, product
 
 from ..dsl.syntax import (
     Add,
@@ -31,6 +31,9 @@ from .changes import ADD_ACTION, ADD_EFFECT, Change
 
 Literal = Atom | Not
 Role = tuple[str, int]  # a static predicate and an argument position
+
+#: the groundings of a partnered atom's other places tried at most, per atom
+MAX_PARTNERS = 4
 
 
 def undoing(task: Task, lit: Literal) -> list[Change]:
@@ -298,6 +301,65 @@ def unbalanced(task: Task, pred: str) -> list[Change]:
     # a term that a static precondition relates to the one replaced first (_linked), then
     # a parameter for a parameter, a constant for a constant
     return list(dict.fromkeys(c for _key, c in sorted(out, key=lambda x: x[0])))
+
+
+def partnered(task: Task, pred: str) -> list[Change]:
+    """Where every other action that deletes an atom of `pred` adds, over the term at one of
+    its places, an atom of another predicate (pour-shaker-to-shot deletes empty(?d) and
+    adds contains(?d, ?b); move-curb-to-curb deletes at-curb-num(?car, ?curbsrc) and adds
+    curb-clear(?curbsrc)), an action that deletes such an atom and adds none over that term
+    gets that atom as an effect, its other places taken by terms of the action that can
+    stand where the other actions' terms stand. A lost add effect beside a delete: barman's
+    fill-shot deletes empty(?s) and fills the shot with nothing."""
+    plain = [a for a in task.domain.actions if not any(isinstance(e, When) for e in a.effects)]
+    dels = [
+        (a, e.atom) for a in plain for e in a.effects if isinstance(e, Del) and e.atom.pred == pred
+    ]
+    if len({a.name for a, _d in dels}) < 2:
+        return []
+    where = roles(task)
+    added = {a.name: [e.atom for e in a.effects if isinstance(e, Add)] for a in plain}
+
+    def pairs(a: Action, d: Atom) -> set[tuple[str, int, int]]:
+        """(q, i, j): the action adds a q atom whose place j holds d's term at place i."""
+        return {
+            (b.pred, i, j)
+            for b in added[a.name]
+            if b.pred != pred
+            for i, t in enumerate(d.args)
+            for j, u in enumerate(b.args)
+            if t == u
+        }
+
+    shown = [pairs(a, d) for a, d in dels]
+    out: list[Change] = []
+    for k, (a, d) in enumerate(dels):
+        others = [m for m, (b, _d) in enumerate(dels) if b.name != a.name]
+        common = set.intersection(*(shown[m] for m in others)) - shown[k]
+        kinds = param_kinds(a, task)
+        can_be = {t: _can_be(t, kinds, where, task) for t in _terms(a)}
+        for q, i, j in sorted(common):
+            model_action, model_del = dels[others[0]]
+            model = next(
+                b
+                for b in added[model_action.name]
+                if b.pred == q and len(b.args) > j and b.args[j] == model_del.args[i]
+            )
+            model_kinds = param_kinds(model_action, task)
+            options: list[list[Var | Const]] = []
+            for n, v in enumerate(model.args):
+                if n == j:
+                    options.append([d.args[i]])
+                elif isinstance(v, Const):
+                    options.append([v])
+                else:
+                    there = _can_be(v, model_kinds, where, task)
+                    options.append([u for u in can_be if u != d.args[i] and can_be[u] & there])
+            for args in islice(product(*options), MAX_PARTNERS):
+                change = _effect_change(a, Atom(q, tuple(args)), True, args, None)
+                if change is not None:
+                    out.append(change)
+    return list(dict.fromkeys(out))
 
 
 def _terms(a: Action) -> list[Var | Const]:
