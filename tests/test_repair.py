@@ -872,7 +872,7 @@ def test_an_action_that_deletes_without_the_atom_the_others_add_beside_it_gets_i
     assert (change,) in fallbacks and (change,) not in main
 
 
-def test_no_partnered_atom_where_another_action_deletes_without_it_too(tmp_path):
+def test_no_partnered_atom_where_another_action_deletes_without_it_or_none_toggles(tmp_path):
     # a second action that empties `empty` and adds nothing: the other actions no longer
     # all add holds beside the delete, so neither gets it
     smash = """  (:action smash
@@ -882,6 +882,10 @@ def test_no_partnered_atom_where_another_action_deletes_without_it_too(tmp_path)
 """
     task = _jars(tmp_path, JARS.replace("  (:action drain", smash + "  (:action drain"))
     assert partnered(task, "empty") == []
+    # nor where the two do not hold in turn: drain makes the jar empty and keeps holds
+    kept = JARS.replace("(and (not (holds ?j ?l)) (empty ?j))", "(empty ?j)")
+    assert kept != JARS
+    assert partnered(_jars(tmp_path, kept), "empty") == []
 
 
 def test_a_lost_add_effect_is_first_put_back_over_the_term_a_static_fact_relates(tmp_path):

@@ -33,7 +33,8 @@ CONFIGS: dict[str, Config] = {
             "greedy",
             "fd-greedy",
             "naive",
-            "FD greedy h^FF on the real costs at every stage, every virtual action",
+            "FD greedy h^FF on the real costs at every stage (fd-greedy-2q after 10 s), every "
+            "virtual action",
         ),
         Config(
             "default",

@@ -309,8 +309,10 @@ def partnered(task: Task, pred: str) -> list[Change]:
     adds contains(?d, ?b); move-curb-to-curb deletes at-curb-num(?car, ?curbsrc) and adds
     curb-clear(?curbsrc)), an action that deletes such an atom and adds none over that term
     gets that atom as an effect, its other places taken by terms of the action that can
-    stand where the other actions' terms stand. A lost add effect beside a delete: barman's
-    fill-shot deletes empty(?s) and fills the shot with nothing."""
+    stand where the other actions' terms stand; only where every action that adds an atom
+    of `pred` deletes one of the other over the same term, so that the two hold in turn
+    (empty-shot deletes contains(?p, ?b) and adds empty(?p)). A lost add effect beside a
+    delete: barman's fill-shot deletes empty(?s) and fills the shot with nothing."""
     plain = [a for a in task.domain.actions if not any(isinstance(e, When) for e in a.effects)]
     dels = [
         (a, e.atom) for a in plain for e in a.effects if isinstance(e, Del) and e.atom.pred == pred
@@ -331,6 +333,19 @@ def partnered(task: Task, pred: str) -> list[Change]:
             if t == u
         }
 
+    removed = {a.name: [e.atom for e in a.effects if isinstance(e, Del)] for a in plain}
+    makers = [
+        (a, e.atom) for a in plain for e in a.effects if isinstance(e, Add) and e.atom.pred == pred
+    ]
+
+    def toggled(q: str, i: int, j: int) -> bool:
+        """Every action that adds an atom of pred deletes a q atom over its term at i (the
+        two hold in turn, as empty(?c) and contains(?c, ?b) do)."""
+        return bool(makers) and all(
+            any(b.pred == q and len(b.args) > j and b.args[j] == m.args[i] for b in removed[a.name])
+            for a, m in makers
+        )
+
     shown = [pairs(a, d) for a, d in dels]
     out: list[Change] = []
     for k, (a, d) in enumerate(dels):
@@ -338,7 +353,7 @@ def partnered(task: Task, pred: str) -> list[Change]:
         common = set.intersection(*(shown[m] for m in others)) - shown[k]
         kinds = param_kinds(a, task)
         can_be = {t: _can_be(t, kinds, where, task) for t in _terms(a)}
-        for q, i, j in sorted(common):
+        for q, i, j in sorted(x for x in common if toggled(*x)):
             model_action, model_del = dels[others[0]]
             model = next(
                 b
