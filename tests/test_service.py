@@ -236,10 +236,12 @@ def test_health_and_planners(server):
 
 
 def test_a_client_that_disconnects_has_its_run_killed(server):
+    # the 80-room corridor takes 15 s here (the 40-room one ended within the client's 3 s
+    # on a fast machine): idle within 5 s of the client leaving, the worker was killed
     server.idle()
     with pytest.raises(httpx.ReadTimeout):
-        _solve(server, SLOW, timeout=3.0)
-    health = server.idle(20.0)  # the worker was killed, not left to finish (7 s)
+        _solve(server, SLOWER, timeout=3.0)
+    health = server.idle(5.0)
     assert health["running"] == 0
 
 
@@ -259,7 +261,7 @@ def test_twenty_concurrent_requests_are_all_answered(server):
 def test_a_cancelled_job_is_killed(server):
     server.idle()
     job = httpx.post(
-        server.url + "/explain", json={"domain": DOMAIN, "problem": SLOW}, timeout=30
+        server.url + "/explain", json={"domain": DOMAIN, "problem": SLOWER}, timeout=30
     ).json()["id"]
     time.sleep(2.0)
     r = httpx.delete(f"{server.url}/jobs/{job}", timeout=30)
