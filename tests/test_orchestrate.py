@@ -10,6 +10,7 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 
 from va2pddl import api
 from va2pddl import orchestrate as orch
+from va2pddl.defaults import RECHECK_SHARE
 from va2pddl.dsl.syntax import Atom, Const, Not
 from va2pddl.engines import PLANNERS, Outcome, Step
 from va2pddl.engines.solve import _valid
@@ -191,6 +192,31 @@ def test_a_needless_virtual_step_is_dropped():
     assert f"{ALLOWED_PREFIX}full_e_doorStatus(door12, opened)" in allowed
     assert r.verdict == "lack_of_action" and r.minimal and r.plan == plan(*CASE1).plan
     # the last step is needed without a call: stage 0 proved no plan with none
+
+
+@pytest.mark.parametrize("timeout", [100.0, None])
+def test_a_minimise_call_takes_at_most_a_share_of_the_time_left(timeout):
+    # it only refines a plan that decides already (defaults.RECHECK_SHARE): on bag-barman
+    # prob01 one took 266 of 300 s and left the goal-list loop none
+    c, _fake = caller(
+        "rooms-case1",
+        [
+            NO,
+            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+            plan(*CASE1, optimal=False),
+        ],
+        planner="fd-greedy",
+        timeout=timeout,
+    )
+    limits: list = []
+    inner = c.solver
+    c.solver = lambda problem, p, t: (limits.append(t), inner(problem, p, t))[1]
+    r = orch.orchestrate(c)
+    assert [x.purpose for x in r.calls] == ["stage", "stage", "minimise"]
+    if timeout is None:
+        assert limits == [None, None, None]
+    else:
+        assert limits[1] > 90 and 20 < limits[2] <= timeout * RECHECK_SHARE
 
 
 def test_the_recheck_budget_is_bounded_and_reported():

@@ -31,6 +31,11 @@ MAX_CHECKS = 12
 #: refines a plan that already decides (orchestrate/checks.py); on an elevators task fd-greedy
 #: took 21 s to find such a plan, for a cause no better than the greedy plan's
 ONE_STEP_SECONDS = 5.0
+#: the share of a run's time left that a `minimise` re-check (a plan without one of the
+#: virtual steps) may take, where the run has a total limit: it only refines a plan that
+#: decides already, and on bag-barman prob01 one such call took 266 of 300 s, ending
+#: without an answer, and left the goal-list loop no time
+RECHECK_SHARE = 0.25
 #: seconds each call of the search for missing static facts may take (orchestrate/facts.py):
 #: it runs after a verdict, so it may add to every run's wall time
 FACTS_SECONDS = 5.0

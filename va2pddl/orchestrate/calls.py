@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 from unified_planning.model import Problem as UPProblem
 
-from ..defaults import MAX_CHECKS, ONE_STEP_SECONDS, SHARE_ATOMS
+from ..defaults import MAX_CHECKS, ONE_STEP_SECONDS, RECHECK_SHARE, SHARE_ATOMS
 from ..dsl.syntax import Atom, Not, atom_of
 from ..engines import PLANNERS, Outcome, Planner, lead, sas
 from ..engines.switch import in_turn
@@ -127,13 +127,17 @@ class Caller:
         self, stage: int, goal: Goal, allowed: frozenset[Ground], purpose: str
     ) -> Outcome:
         """A call for goal g with the normal actions and only the `allowed` ground virtual
-        actions."""
+        actions; a re-check that only refines a plan found already, so within RECHECK_SHARE
+        of the run's time left (where it has a total limit)."""
         assert self.task.problem is not None
         p = self.task.problem
         base = Task(self.task.domain, replace(p, goal=goal))
         task, kept = allow_only(base, self.virtual.all, allowed)
         via = self._shared_restricted(stage, goal, allowed)
-        o = self.call(stage, goal, task, self.task.domain.actions + kept, purpose, via=via)
+        left = self.total_left()
+        within = None if left is None else max(left, 0.0) * RECHECK_SHARE
+        actions = self.task.domain.actions + kept
+        o = self.call(stage, goal, task, actions, purpose, via=via, within=within)
         return replace(o, optimal=False)  # optimal among the allowed steps only
 
     def one_step(self, stage: int, goal: Goal, kind: str, disable_goal: bool) -> Outcome:
