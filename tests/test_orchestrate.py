@@ -171,16 +171,21 @@ def test_an_inconclusive_recheck_leaves_the_verdict_unconfirmed():
     assert r.verdict == "lack_of_action_and_layout" and not r.confirmed
 
 
+#: Case 1 with fd-greedy: stage 0 proves no plan, stage 1's plan takes a needless
+#: full_d_doorStatus(door12, closed), and the plan without it is found
+NEEDLESS_STEP = (
+    NO,
+    plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
+    plan(*CASE1, optimal=False),
+)
+
+
 def test_a_needless_virtual_step_is_dropped():
     """Stage 1 with a planner that does not minimise cost: full_d_doorStatus(door12,closed)
     is needless, since a plan exists with the other full step alone."""
     r, fake = run(
         "rooms-case1",
-        [
-            NO,
-            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
-            plan(*CASE1, optimal=False),
-        ],
+        NEEDLESS_STEP,
         planner="fd-greedy",
     )
     assert [c.purpose for c in r.calls] == ["stage", "stage", "minimise"]
@@ -200,11 +205,7 @@ def test_a_minimise_call_takes_at_most_a_share_of_the_time_left(timeout):
     # prob01 one took 266 of 300 s and left the goal-list loop none
     c, _fake = caller(
         "rooms-case1",
-        [
-            NO,
-            plan("full_d_doorStatus(door12, closed)", *CASE1, optimal=False),
-            plan(*CASE1, optimal=False),
-        ],
+        NEEDLESS_STEP,
         planner="fd-greedy",
         timeout=timeout,
     )

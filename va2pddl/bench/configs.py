@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..defaults import SWITCH_SECONDS
+
 
 @dataclass(frozen=True)
 class Config:
@@ -33,8 +35,8 @@ CONFIGS: dict[str, Config] = {
             "greedy",
             "fd-greedy",
             "naive",
-            "FD greedy h^FF on the real costs at every stage (fd-greedy-2q after 10 s), every "
-            "virtual action",
+            f"FD greedy h^FF on the real costs at every stage (fd-greedy-2q after "
+            f"{SWITCH_SECONDS:g} s), every virtual action",
         ),
         Config(
             "default",

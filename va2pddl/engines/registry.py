@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib.util
 from dataclasses import dataclass
 
+from ..defaults import SWITCH_SECONDS
+
 #: what a task may need, as named by model.features()
 FEATURES = (
     "action_costs",
@@ -111,8 +113,9 @@ PLANNERS: dict[str, Planner] = {
                 ),
             ),
             note="Fast Downward greedy best-first with h^FF on the real costs: satisficing, "
-            "but it steers clear of costly (virtual) actions; after 10 s without an end, "
-            "fd-greedy-2q takes the rest of the call's time",
+            "but it steers clear of costly (virtual) actions; after "
+            f"{SWITCH_SECONDS:g} s without an end, fd-greedy-2q takes the rest of the call's "
+            "time",
             shared_translate_options=(SKIP_REORDERING,),
             then="fd-greedy-2q",
         ),

@@ -350,10 +350,13 @@ def partnered(task: Task, pred: str) -> list[Change]:
     out: list[Change] = []
     for k, (a, d) in enumerate(dels):
         others = [m for m, (b, _d) in enumerate(dels) if b.name != a.name]
-        common = set.intersection(*(shown[m] for m in others)) - shown[k]
+        common = sorted(x for x in set.intersection(*(shown[m] for m in others)) - shown[k])
+        common = [x for x in common if toggled(*x)]
+        if not common:
+            continue
         kinds = param_kinds(a, task)
         can_be = {t: _can_be(t, kinds, where, task) for t in _terms(a)}
-        for q, i, j in sorted(x for x in common if toggled(*x)):
+        for q, i, j in common:
             model_action, model_del = dels[others[0]]
             model = next(
                 b
