@@ -12,7 +12,7 @@ import pytest
 from va2pddl import api
 from va2pddl import orchestrate as orch
 from va2pddl.cli import app
-from va2pddl.dsl.syntax import Atom, Const, Var
+from va2pddl.dsl.syntax import Atom, Const, Del, Var
 from va2pddl.engines import PLANNERS, Outcome
 from va2pddl.errors import Va2pddlError
 from va2pddl.explain import explanation
@@ -163,6 +163,7 @@ def test_the_facts_the_stages_named_are_tried_alone_first():
     into_market = Atom("road", (Var("a"), Const("market")))
     missing = facts.missing_fact(c, (into_market,)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
+    assert missing.not_alone == ()  # the call that found it proved nothing of the others
     assert [x.goal for x in c.calls] == ["at(crate1,market) [one unmet static fact added]"]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
     assert offered == {
@@ -176,6 +177,8 @@ def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
     c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False)])
     missing = facts.missing_fact(c, (atom("road(market,market)"),)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
+    # the first call proved that the named atom, added alone, gives no plan
+    assert missing.not_alone == (atom("road(market,market)"),)
     assert [x.goal.split(" [")[1] for x in c.calls] == [
         "one unmet static fact added]",
         "one static fact added]",
@@ -258,6 +261,18 @@ INTO_MARKET = Finding(
 def _blocked(finding: Finding = INTO_MARKET) -> Run:
     goal_list = ((atom("at(crate1,market)"),), (atom("at(van1,market)"),))
     return Run("static_unmet", 3, "fd-greedy", goal_list=goal_list, findings=(finding,))
+
+
+def test_the_report_says_which_unmet_atoms_give_no_plan_alone():
+    task = api.load(*NO_WAY)
+    fact = facts.Missing(
+        atom("road(depot,market)"), "fd-greedy", not_alone=(atom("road(farm,market)"),)
+    )
+    e = explanation(replace(_blocked(), missing=fact), task, api.virtual(task))
+    assert "static fact missing: adding road(depot, market) to the initial state" in e.text
+    said = "the unmet static atom road(farm, market), added alone, gives no plan (a call proved it)"
+    assert said in e.text, e.text
+    assert e.to_dict()["missing_fact"]["not_alone"] == ["road(farm,market)"]
 
 
 def test_blocked_achievers_and_no_one_fact_that_helps_are_a_lack_of_action():
@@ -565,3 +580,71 @@ def test_a_lacking_twin_that_runs_out_leaves_the_near_misses_their_call(tmp_path
     c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
     found = facts.missing_fact(c)
     assert len(c.calls) == 2 and found.ruled_out == 2 and found.missing is None
+
+
+# -- a missing initial fact of a dynamic predicate -------------------------------------
+
+LAMPS_DOMAIN = """(define (domain lamps)
+  (:requirements :strips :typing)
+  (:types lamp)
+  (:predicates (on ?l - lamp) (off ?l - lamp) (wired ?l - lamp))
+  (:action switch-on
+    :parameters (?l - lamp)
+    :precondition (and (off ?l) (wired ?l))
+    :effect (and (on ?l) (not (off ?l))))
+  (:action switch-off
+    :parameters (?l - lamp)
+    :precondition (on ?l)
+    :effect (and (off ?l) (not (on ?l)))))
+"""
+
+#: lamp3 is neither on nor off: no action can ever switch it
+LAMPS_PROBLEM = """(define (problem dark) (:domain lamps)
+  (:objects lamp1 lamp2 lamp3 lamp4 - lamp)
+  (:init (wired lamp1) (wired lamp2) (wired lamp3) (wired lamp4)
+         (off lamp1) (off lamp2) (on lamp4))
+  (:goal (and (on lamp1) (on lamp3) (on lamp4))))
+"""
+
+
+def lamps(tmp_path):
+    (tmp_path / "domain.pddl").write_text(LAMPS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(LAMPS_PROBLEM)
+    return api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+
+
+def test_a_fact_added_at_the_start_is_added_before_the_first_normal_step(tmp_path):
+    from va2pddl.missing_facts import with_start_facts
+    from va2pddl.virtual import FRESH
+
+    task = lamps(tmp_path)
+    new, actions = with_start_facts(task, (atom("off(lamp3)"),), 500)
+    assert new.problem is not None
+    assert {Atom(FRESH, ()), atom(MAY_PREFIX + "off(lamp3)")} <= set(new.problem.init)
+    *normal, fact = actions
+    # every normal step spends the token that the fact step needs
+    assert all(Del(Atom(FRESH, ())) in a.effects for a in normal), normal
+    assert fact.name == FACT_PREFIX + "off" and FRESH in str(fact.precondition)
+    assert str(fact.effects[0]) == "off(x0)" and fact.cost == 500
+
+
+def test_the_peers_propose_the_dynamic_fact_an_object_lacks(tmp_path):
+    from va2pddl.peers import missing_facts
+
+    task = lamps(tmp_path)
+    # lamp3 is wired as its three peers are, and two of them are off; one is on, too
+    # few to propose on(lamp3); lamp1's only peer (lamp2) is too few to propose anything
+    assert missing_facts(task, list(task.objects), {"on", "off"}) == [atom("off(lamp3)")]
+    assert missing_facts(task, list(task.objects), {"on"}) == []
+
+
+def test_a_removed_initial_fact_of_a_dynamic_predicate_is_named(tmp_path):
+    """The real planners: lamp3 is in neither state, stage 0 proves no plan, and the one
+    call with the peers' facts finds that off(lamp3) gives one."""
+    e = api.explain(lamps(tmp_path), repair=NO_REPAIR)
+    got = e.to_dict()["missing_fact"]
+    assert got is not None and got["static"] is False, e.text
+    assert got["fact"] == "off(lamp3)", e.text
+    assert f"initial fact missing: adding {got['fact']} to the initial state" in e.text
+    assert any(c.goal.endswith(facts.START) and c.purpose == "facts" for c in e.calls)
+    assert "Initial fact whose addition gives a plan" in as_markdown(e)

@@ -146,7 +146,12 @@ class Explanation:
             "static_findings": [_finding(f) for f in self.findings],
             "missing_fact": None
             if self.missing is None
-            else {"fact": str(self.missing.fact), "planner": self.missing.planner},
+            else {
+                "fact": str(self.missing.fact),
+                "planner": self.missing.planner,
+                "static": self.missing.static,
+                "not_alone": [show(a) for a in self.missing.not_alone],
+            },
             "repairs": [r.to_dict() for r in self.repairs],
             "repair_search": None
             if not self.repair_search.searched
@@ -340,10 +345,15 @@ def _missing(m: Missing | None) -> list[str]:
     """`static fact missing: adding next(n0, n1) to the initial state gives a plan (...)`."""
     if m is None:
         return []
-    return [
-        f"static fact missing: adding {spaced(m.fact)} to the initial state gives a plan "
+    out = [
+        f"{m.kind} missing: adding {spaced(m.fact)} to the initial state gives a plan "
         f"(found by {m.planner}; without it there is none)"
     ]
+    if m.not_alone:
+        unmet = ", ".join(map(spaced, m.not_alone))
+        said = "atom {}, added alone," if len(m.not_alone) == 1 else "atoms {}: each, added alone,"
+        out.append(f"  the unmet static {said.format(unmet)} gives no plan (a call proved it)")
+    return out
 
 
 def _full_lacks(plan, vset: VirtualSet, task: Task) -> list[tuple[Lifted, int]]:

@@ -20,10 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from itertools import product
 
-from .dsl.syntax import Add, And, Atom, Const, Formula, Not, Or, Var, When, atoms_of, dnf
+from .dsl.syntax import Add, And, Atom, Const, Del, Formula, Not, Or, Var, When, atoms_of, dnf
 from .model import Action, Predicate, Task, facts_by_predicate
 from .static_check import fill, static_join
-from .virtual import HAS_PREFIX, MAY_PREFIX
+from .virtual import FRESH, HAS_PREFIX, MAY_PREFIX
 
 #: prefix of the actions of `with_fact_actions` (its predicates' are virtual.HAS_PREFIX and
 #: virtual.MAY_PREFIX, reserved with the others)
@@ -167,6 +167,44 @@ def with_fact_actions(
     goal = tuple(_formula(g, copied) for g in task.problem.goal)
     domain = replace(task.domain, predicates=tuple(preds))
     problem = replace(task.problem, init=tuple(init), goal=goal)  # type: ignore[arg-type]
+    return Task(domain, problem), normal + tuple(added)
+
+
+def with_start_facts(
+    task: Task, atoms: tuple[Atom, ...], cost: int
+) -> tuple[Task, tuple[Action, ...]]:
+    """The task and its actions (the normal ones, each deleting the token `va_fresh`, then
+    one `va_fact_p` a predicate) in which a plan may make any of `atoms` true at `cost` a
+    fact, before its first normal step: `va_fact_p` needs `va_fresh`, true at the start.
+    A plan of it, without its `va_fact_*` steps, is a plan of the task with those facts in
+    the initial state, for atoms of any predicate (an initial fact of a dynamic predicate,
+    which a plan may delete, and a precondition may read negated)."""
+    assert task.problem is not None
+    token = Atom(FRESH, ())
+    by_pred: dict[str, list[Atom]] = {}
+    for x in atoms:
+        by_pred.setdefault(x.pred, []).append(x)
+    preds = [*task.domain.predicates, Predicate(FRESH, 0, False)]
+    init = [*task.problem.init, token]
+    added: list[Action] = []
+    for name, rows in by_pred.items():
+        p = task.domain.predicate(name)
+        head = tuple(Var(f"x{i}") for i in range(p.arity))
+        preds.append(Predicate(MAY_PREFIX + name, p.arity, True))
+        init += [Atom(MAY_PREFIX + name, x.args) for x in rows]
+        added.append(
+            Action(
+                FACT_PREFIX + name,
+                tuple(v.name for v in head),
+                And((Atom(MAY_PREFIX + name, head), token)),
+                (Add(Atom(name, head)),),
+                cost,
+                kind="fact",
+            )
+        )
+    normal = tuple(replace(a, effects=(*a.effects, Del(token))) for a in task.domain.actions)
+    domain = replace(task.domain, predicates=tuple(preds))
+    problem = replace(task.problem, init=tuple(init))
     return Task(domain, problem), normal + tuple(added)
 
 

@@ -3,7 +3,10 @@ initial facts (repair candidates, repair/candidates.py), `odd(task, atoms)` pick
 atoms that would fill such a gap (the first missing static facts tried,
 orchestrate/facts.py), and `mirrored(task, atoms)` those that would be the twin of a fact
 of a relation whose facts mostly come in twins (a road back, a move the other way);
-`missing_twins(task, preds)` lists every such twin that the initial facts lack.
+`missing_twins(task, preds)` lists every such twin that the initial facts lack. Of
+dynamic predicates, `missing_facts(task, task.objects, dynamic)` proposes the initial
+facts tried by orchestrate/facts.py (an airport segment neither occupied nor not_occupied,
+where every other segment is one of them).
 
 An object's signature is the set of places (predicate, position) where it stands in the
 initial facts. Its peers are the other objects whose signature holds all of it. When at
@@ -61,14 +64,17 @@ class Peers:
         return self._lacks[o]
 
 
-def missing_facts(task: Task, objects: list[str]) -> list[Atom]:
-    """For each object in `objects` (in that order), the facts its peers suggest."""
+def missing_facts(task: Task, objects: list[str], preds: set[str] | None = None) -> list[Atom]:
+    """For each object in `objects` (in that order), the facts its peers suggest, of
+    `preds` only where given."""
     assert task.problem is not None
     peers = Peers(task)
     have = set(task.problem.init)
     out: list[Atom] = []
     for o in objects:
         for (pred, i), mates in peers.lacks(o):
+            if preds is not None and pred not in preds:
+                continue
             seen = peers.facts[(pred, i)]
             for atom in islice(_completed(pred, i, o, seen, mates), PER_PLACE):
                 if atom not in have and atom not in out:

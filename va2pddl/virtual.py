@@ -30,6 +30,9 @@ SPARE = "va_spare"
 #: task where a plan may add a missing static fact (missing_facts.with_fact_actions)
 HAS_PREFIX = "va_has_"
 MAY_PREFIX = "va_may_"
+#: the 0-ary dynamic predicate true until the first normal step, in the task where a plan
+#: may add a missing initial fact (missing_facts.with_start_facts)
+FRESH = "va_fresh"
 RESERVED = (
     DISABLED_PREFIX,
     ALLOWED_PREFIX,
@@ -38,6 +41,7 @@ RESERVED = (
     SPARE,
     HAS_PREFIX,
     MAY_PREFIX,
+    FRESH,
 )
 
 #: a ground virtual action: its name and arguments

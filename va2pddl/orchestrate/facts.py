@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..defaults import FACTS_SECONDS
-from ..dsl.syntax import Atom, Not, atom_of
+from ..dsl.syntax import Atom, Not, atom_of, atoms_of
 from ..engines import Outcome
 from ..missing_facts import (
     added_facts,
@@ -26,8 +26,9 @@ from ..missing_facts import (
     near_misses,
     negated_predicates,
     with_fact_actions,
+    with_start_facts,
 )
-from ..peers import mirrored, missing_twins, odd
+from ..peers import mirrored, missing_facts, missing_twins, odd
 from ..static_check import instance_of, shown
 from ..virtual import at_most_one, produced
 from .calls import Caller
@@ -38,6 +39,7 @@ NAMED = " [one unmet static fact added]"
 ODD = " [one static fact added, that peers have]"
 TWIN = " [one unmet static fact added, the twin of a fact]"
 TWIN_ANY = " [one static fact added, the twin of a fact]"
+START = " [one initial fact added, that peers have]"
 
 
 @dataclass(frozen=True)
@@ -53,19 +55,65 @@ class Search:
 
 
 def with_missing(c: Caller, out: Run) -> Run:
-    """The run with the static fact whose addition gives a plan, where a call found one:
-    beyond the paper, once stage 0 proved no plan, after any verdict but a lack of action
-    that no static fact blocks and no action schema's effect could fill
-    (_some_schema_makes), and not on a large task (SHARE_ATOMS). Where stage 3 found
-    the achievers of a subgoal blocked and the calls prove that no one candidate fact gives
-    a plan, the verdict becomes a lack of action (blocked_lack)."""
-    if out.verdict == "lack_of_action" and not out.findings and not _some_schema_makes(c, out):
-        return out  # no action has the effect: a static fact would not give it one
+    """The run with the fact whose addition gives a plan, where a call found one: beyond
+    the paper, once stage 0 proved no plan, and not on a large task (SHARE_ATOMS). First a
+    static fact (_with_static), after any verdict but a lack of action that no static fact
+    blocks and no action schema's effect could fill (_some_schema_makes); where none is
+    found, an initial fact of a dynamic predicate (missing_start). Where stage 3 found the
+    achievers of a subgoal blocked and the calls prove that no one candidate fact gives a
+    plan, the verdict becomes a lack of action (blocked_lack)."""
     if c.large:
         return out  # its translation alone takes longer than the calls' bound
+    unfillable = (
+        out.verdict == "lack_of_action" and not out.findings and not _some_schema_makes(c, out)
+    )  # no action has the effect: a static fact would not give it one
+    if not unfillable:
+        out = _with_static(c, out)
+    if out.missing is not None or not _time_left(c):
+        return out
+    found = missing_start(c)
+    return replace(out, missing=found.missing) if found.missing is not None else out
+
+
+def _time_left(c: Caller) -> bool:
     left = c.total_left()
-    if left is not None and left <= 0:
-        return out  # the run's time is spent: no call would be made
+    return left is None or left > 0  # else the run's time is spent: no call would be made
+
+
+def missing_start(c: Caller) -> Search:
+    """The initial fact of a dynamic predicate that gives the task a plan, if a call finds
+    one: among the facts that objects' peers have at the start and they lack (peers.py:
+    an airport segment neither occupied nor not_occupied, where every other segment is one
+    of them), one call in which a plan may add one of them before its first step
+    (missing_facts.with_start_facts). Its plan is validated; a call without a plan claims
+    nothing (beyond the paper; README, "A missing initial fact")."""
+    assert c.task.problem is not None
+    dynamic = {p.name for p in c.task.domain.predicates if not p.static}
+    wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
+    # a goal atom is what the task asks for, not a fact it lacks
+    atoms = tuple(
+        a for a in missing_facts(c.task, list(c.task.objects), dynamic) if a not in wanted
+    )
+    if not atoms:
+        return Search()
+    c.progress(
+        f"a missing initial fact: {len(atoms)} that objects' peers have, added, give a plan?"
+    )
+    task, actions = with_start_facts(c.task, atoms, c.virtual.c * c.virtual.n)
+    normal = len(c.task.domain.actions)
+    task, one = at_most_one(task, actions[normal:])
+    goal = c.task.problem.goal
+    o = c.call(3, goal, task, actions[:normal] + one, "facts", START, within=FACTS_SECONDS)
+    facts = added_facts(o.plan or ()) if o.status == "solved" else ()
+    if len(facts) != 1:
+        return Search(planner=o.planner)
+    return Search(Missing(facts[0], o.planner, static=False), planner=o.planner)
+
+
+def _with_static(c: Caller, out: Run) -> Run:
+    """with_missing's search for a static fact."""
+    if not _time_left(c):
+        return out
     c.progress("a missing static fact: which one, added, gives a plan")
     found = missing_fact(c, tuple(a for f in out.findings for a in f.unmet))
     notes = out.notes + ((found.note,) if found.note else ())
@@ -178,11 +226,13 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
         (odd(c.task, found.atoms), ODD, True),
         (found.atoms, ONE, True),
     )
+    proved: set[Atom] = set()  # each, added alone, gives no plan
     for atoms, tag, nested in tiers:
         if not atoms or set(atoms) <= tried:
             continue
         o = _call(c, atoms, tag)
         tried |= set(atoms)
+        proved |= set(atoms) if o.status == "unsolvable" else set()
         if nested or one is None or o.status == "solved":
             one = o
         if o.status == "solved" or (nested and o.status != "unsolvable"):
@@ -190,7 +240,8 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     assert one is not None  # the near misses, or else the lacking twins, are some tier's
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
-        return Search(Missing(fact, one.planner), planner=one.planner)
+        alone = tuple(dict.fromkeys(a for a in named if a in proved))
+        return Search(Missing(fact, one.planner, not_alone=alone), planner=one.planner)
     if one.status == "unsolvable":  # each call a proof, and together they tried them all
         return Search(ruled_out=0 if found.cut else len(found.atoms), planner=one.planner)
     why = f" ({one.reason})" if one.reason else ""

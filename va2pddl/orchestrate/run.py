@@ -53,11 +53,19 @@ class Call:
 
 @dataclass(frozen=True)
 class Missing:
-    """A static fact that, added to the initial state, gives the task a plan (facts.py):
-    a plan of the task with it was found and validated."""
+    """A fact that, added to the initial state, gives the task a plan (facts.py): a plan
+    of the task with it was found and validated. `static`: of a static predicate (else a
+    dynamic one's initial fact, facts.missing_start). `not_alone`: the unmet static atoms
+    that stage 3 named and that calls proved, each added alone, to give no plan."""
 
     fact: Atom
     planner: str
+    static: bool = True
+    not_alone: tuple[Atom, ...] = ()
+
+    @property
+    def kind(self) -> str:
+        return "static fact" if self.static else "initial fact"
 
 
 @dataclass(frozen=True)

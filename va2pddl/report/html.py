@@ -65,7 +65,8 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         body += ["<h2>Unmet static facts</h2>", f"<ul>{items}</ul>"]
     if e.missing is not None:
         fact = escape(str(e.missing.fact))
-        body += ["<h2>Static fact whose addition gives a plan</h2>", f"<p><code>{fact}</code></p>"]
+        head = f"<h2>{e.missing.kind.capitalize()} whose addition gives a plan</h2>"
+        body += [head, f"<p><code>{fact}</code></p>"]
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes)), str(r.plan_length), str(r.plan_cost)]

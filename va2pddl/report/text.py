@@ -82,7 +82,10 @@ def as_markdown(e: Explanation) -> str:
     if e.static_unmet:
         out += ["", "Unmet static preconditions: " + ", ".join(f"`{a}`" for a in e.static_unmet)]
     if e.missing is not None:
-        out += ["", f"Static fact whose addition gives a plan: `{e.missing.fact}`"]
+        out += [
+            "",
+            f"{e.missing.kind.capitalize()} whose addition gives a plan: `{e.missing.fact}`",
+        ]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
