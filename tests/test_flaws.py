@@ -118,6 +118,16 @@ def test_scoring_a_report_against_a_flaw():
     # a layout without a ring names the subgoal that the normal actions reach alone
     alone = {"ring": None, "reached_alone": "not_occupied(seg1)", "virtual_steps": []}
     assert score.causes(alone) == [("not_occupied", True, "not_occupied(seg1)")]
+    # an unmet static atom that the report says gives no plan alone, beside a missing
+    # fact that does, is no cause; the fact is
+    superseded = {
+        "static_unmet": ["road(depot,farm)", "road(farm,market)"],
+        "missing_fact": {"fact": "road(depot,market)", "not_alone": ["road(depot,farm)"]},
+    }
+    assert score.causes(superseded) == [
+        ("road", True, "road(farm,market)"),
+        ("road", True, "road(depot,market)"),
+    ]
 
 
 def _prove(domain: Path, problem: Path) -> str:

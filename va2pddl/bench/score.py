@@ -4,9 +4,10 @@ removed, and restores(flaw, repairs) says whether a verified repair puts it back
 
 A cause is a virtual step's effect, a ring atom, the layout's subgoal that the normal
 actions reach alone (`reached_alone`), a goal-subset atom, an unmet static atom (issue 10,
-section 4), a literal that no action makes so (`no_action_for`) or the static fact whose
-addition gives a plan (`missing_fact`). The plan's
-normal steps and the goal list are no cause.
+section 4), a literal that no action makes so (`no_action_for`) or the fact whose
+addition gives a plan (`missing_fact`). The plan's normal steps and the goal list are no
+cause, nor an unmet static atom that the report says gives no plan added alone, where it
+names a missing fact that does (`missing_fact.not_alone`).
 """
 
 from __future__ import annotations
@@ -42,10 +43,12 @@ def causes(report: dict) -> list[Cause]:
     alone = [report["reached_alone"]] if report.get("reached_alone") else []
     for text in [*(report.get("ring") or ()), *alone, *(report.get("goal_subset") or ())]:
         out += literals(text)
+    missing = report.get("missing_fact") or {}
+    superseded = {c for text in missing.get("not_alone", ()) for c in literals(text)}
     for text in [*report.get("static_unmet", ()), *report.get("no_action_for", ())]:
-        out += literals(text)
-    if report.get("missing_fact"):
-        out += literals(report["missing_fact"]["fact"])
+        out += [c for c in literals(text) if c not in superseded]
+    if missing:
+        out += literals(missing["fact"])
     return list(dict.fromkeys(out))
 
 
