@@ -648,3 +648,29 @@ def test_a_removed_initial_fact_of_a_dynamic_predicate_is_named(tmp_path):
     assert f"initial fact missing: adding {got['fact']} to the initial state" in e.text
     assert any(c.goal.endswith(facts.START) and c.purpose == "facts" for c in e.calls)
     assert "Initial fact whose addition gives a plan" in as_markdown(e)
+
+
+#: two lamps: lamp2 is neither on nor off, and lamp1, its one peer, is off
+TWO_LAMPS = """(define (problem two) (:domain lamps)
+  (:objects lamp1 lamp2 - lamp)
+  (:init (wired lamp1) (wired lamp2) (off lamp1))
+  (:goal (and (on lamp2))))
+"""
+
+
+def test_a_fact_that_one_peer_has_is_tried_where_two_peers_propose_none(tmp_path):
+    """The real planners: with one peer only, the first call has no candidate; the second,
+    with the facts that a single peer has, finds that off(lamp2) gives a plan."""
+    from va2pddl.peers import missing_facts
+
+    (tmp_path / "domain.pddl").write_text(LAMPS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(TWO_LAMPS)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    assert missing_facts(task, list(task.objects), {"on", "off"}) == []
+    assert missing_facts(task, list(task.objects), {"on", "off"}, 1) == [atom("off(lamp2)")]
+    e = api.explain(task, repair=NO_REPAIR)
+    got = e.to_dict()["missing_fact"]
+    assert got is not None and got["fact"] == "off(lamp2)" and got["static"] is False, e.text
+    tags = [c.goal for c in e.calls if c.purpose == "facts"]
+    assert any(t.endswith(facts.START_ONE) for t in tags), tags
+    assert not any(t.endswith(facts.START) for t in tags), tags

@@ -12,9 +12,10 @@ An object's signature is the set of places (predicate, position) where it stands
 initial facts. Its peers are the other objects whose signature holds all of it. When at
 least two peers, and at least half of them, stand in a place the object does not (every
 other node is a `place`, every other truck is `at` somewhere), the object may have lost
-that fact. A proposed fact takes its other arguments from the peers' own facts in that
-place. Only the objects asked about are looked at, so the candidates follow from the
-cause.
+that fact; the search for a missing initial fact asks again with one peer
+(orchestrate/facts.missing_start). A proposed fact takes its other arguments from the
+peers' own facts in that place. Only the objects asked about are looked at, so the
+candidates follow from the cause.
 """
 
 from __future__ import annotations
@@ -37,9 +38,10 @@ MAX_TWINS = 20
 class Peers:
     """The signatures of a task's objects, and the places each one lacks."""
 
-    def __init__(self, task: Task):
+    def __init__(self, task: Task, least: int = 2):
         assert task.problem is not None
         self.task = task
+        self.least = least  # the peers, and the peers in a place, that a lack needs
         self.sig: dict[str, set[Role]] = {o: set() for o in task.objects}
         self.facts: dict[Role, list[Atom]] = {}
         for f in task.problem.init:
@@ -55,20 +57,22 @@ class Peers:
             mine = self.sig.get(o, set())
             out: list[tuple[Role, list[str]]] = []
             peers = [x for x in self.task.objects if x != o and mine <= self.sig.get(x, set())]
-            if mine and len(peers) >= 2:
+            if mine and len(peers) >= self.least:
                 places = Counter(r for x in peers for r in self.sig[x] - mine)
                 for role, n in sorted(places.items(), key=lambda kv: (-kv[1], kv[0])):
-                    if n >= 2 and 2 * n >= len(peers):
+                    if n >= self.least and 2 * n >= len(peers):
                         out.append((role, peers))
             self._lacks[o] = out
         return self._lacks[o]
 
 
-def missing_facts(task: Task, objects: list[str], preds: set[str] | None = None) -> list[Atom]:
+def missing_facts(
+    task: Task, objects: list[str], preds: set[str] | None = None, least: int = 2
+) -> list[Atom]:
     """For each object in `objects` (in that order), the facts its peers suggest, of
-    `preds` only where given."""
+    `preds` only where given; `least`: the peers a lack needs (Peers)."""
     assert task.problem is not None
-    peers = Peers(task)
+    peers = Peers(task, least)
     have = set(task.problem.init)
     out: list[Atom] = []
     for o in objects:

@@ -40,6 +40,7 @@ ODD = " [one static fact added, that peers have]"
 TWIN = " [one unmet static fact added, the twin of a fact]"
 TWIN_ANY = " [one static fact added, the twin of a fact]"
 START = " [one initial fact added, that peers have]"
+START_ONE = " [one initial fact added, that a peer has]"
 
 
 @dataclass(frozen=True)
@@ -85,29 +86,28 @@ def missing_start(c: Caller) -> Search:
     one: among the facts that objects' peers have at the start and they lack (peers.py:
     an airport segment neither occupied nor not_occupied, where every other segment is one
     of them), one call in which a plan may add one of them before its first step
-    (missing_facts.with_start_facts). Its plan is validated; a call without a plan claims
-    nothing (beyond the paper; README, "A missing initial fact")."""
+    (missing_facts.with_start_facts); where it ends without a plan, one more with the
+    facts that a single peer has too (barman's left hand neither empty nor holding, where
+    the right one is empty). A plan is validated; a call without one claims nothing
+    (beyond the paper; README, "A missing initial fact")."""
     assert c.task.problem is not None
     dynamic = {p.name for p in c.task.domain.predicates if not p.static}
     wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
-    # a goal atom is what the task asks for, not a fact it lacks
-    atoms = tuple(
-        a for a in missing_facts(c.task, list(c.task.objects), dynamic) if a not in wanted
-    )
-    if not atoms:
-        return Search()
-    c.progress(
-        f"a missing initial fact: {len(atoms)} that objects' peers have, added, give a plan?"
-    )
-    task, actions = with_start_facts(c.task, atoms, c.virtual.c * c.virtual.n)
-    normal = len(c.task.domain.actions)
-    task, one = at_most_one(task, actions[normal:])
-    goal = c.task.problem.goal
-    o = c.call(3, goal, task, actions[:normal] + one, "facts", START, within=FACTS_SECONDS)
-    facts = added_facts(o.plan or ()) if o.status == "solved" else ()
-    if len(facts) != 1:
-        return Search(planner=o.planner)
-    return Search(Missing(facts[0], o.planner, static=False), planner=o.planner)
+    tried: tuple[Atom, ...] = ()
+    o = None
+    for least, tag in ((2, START), (1, START_ONE)):
+        # a goal atom is what the task asks for, not a fact it lacks
+        found = missing_facts(c.task, list(c.task.objects), dynamic, least)
+        atoms = tuple(a for a in found if a not in wanted)
+        if not atoms or set(atoms) <= set(tried) or (o is not None and not _time_left(c)):
+            continue
+        c.progress(f"a missing initial fact: {len(atoms)} that peers have, added, give a plan?")
+        o = _call(c, atoms, tag, with_start_facts)
+        facts = added_facts(o.plan or ()) if o.status == "solved" else ()
+        if len(facts) == 1:
+            return Search(Missing(facts[0], o.planner, static=False), planner=o.planner)
+        tried = atoms
+    return Search(planner=o.planner if o is not None else "")
 
 
 def _with_static(c: Caller, out: Run) -> Run:
@@ -249,11 +249,12 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     return Search(note=note, planner=one.planner)
 
 
-def _call(c: Caller, atoms: tuple[Atom, ...], tag: str) -> Outcome:
+def _call(c: Caller, atoms: tuple[Atom, ...], tag: str, build=with_fact_actions) -> Outcome:
     """A call for the task's goal with the normal actions and one of `atoms` that a plan
-    may add."""
+    may add: at any time (with_fact_actions, static facts) or before its first step
+    (with_start_facts)."""
     assert c.task.problem is not None
-    task, actions = with_fact_actions(c.task, atoms, c.virtual.c * c.virtual.n)
+    task, actions = build(c.task, atoms, c.virtual.c * c.virtual.n)
     normal = len(c.task.domain.actions)
     task, one = at_most_one(task, actions[normal:])
     goal = c.task.problem.goal
