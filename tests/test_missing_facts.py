@@ -674,3 +674,40 @@ def test_a_fact_that_one_peer_has_is_tried_where_two_peers_propose_none(tmp_path
     tags = [c.goal for c in e.calls if c.purpose == "facts"]
     assert any(t.endswith(facts.START_ONE) for t in tags), tags
     assert not any(t.endswith(facts.START) for t in tags), tags
+
+
+MOVES_DOMAIN = """(define (domain moves)
+  (:requirements :strips :typing)
+  (:types thing place)
+  (:predicates (at ?t - thing ?p - place) (held ?t - thing) (road ?a ?b - place))
+  (:action go
+    :parameters (?t - thing ?a ?b - place)
+    :precondition (and (at ?t ?a) (road ?a ?b))
+    :effect (and (at ?t ?b) (not (at ?t ?a))))
+  (:action drop
+    :parameters (?t - thing ?p - place)
+    :precondition (held ?t)
+    :effect (and (at ?t ?p) (not (held ?t)))))
+"""
+
+MOVES_PROBLEM = """(define (problem two) (:domain moves)
+  (:objects box1 box2 - thing p1 p2 - place)
+  (:init (at box1 p1) (road p1 p2))
+  (:goal (and (at box1 p2))))
+"""
+
+
+def test_a_second_place_is_no_missing_fact_where_the_actions_never_give_one(tmp_path):
+    """`go` alone keeps one `at` per thing (it takes the thing from where it was); `drop`
+    adds one without taking one, so with it a second place cannot be ruled out."""
+    from va2pddl.peers import one_per, second_value
+
+    (tmp_path / "domain.pddl").write_text(MOVES_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(MOVES_PROBLEM)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    go_only = replace(task, domain=replace(task.domain, actions=task.domain.actions[:1]))
+    assert one_per(go_only, "at", 0) and not one_per(go_only, "at", 1)
+    assert second_value(go_only, atom("at(box1,p2)"))  # box1 is at p1
+    assert not second_value(go_only, atom("at(box2,p1)"))  # box2 is nowhere
+    assert not one_per(task, "at", 0)  # drop
+    assert not second_value(task, atom("at(box1,p2)"))

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections import Counter
 from itertools import islice, product
 
-from .dsl.syntax import Atom, Const
+from .dsl.syntax import Add, Atom, Const, Del, When, conjuncts
 from .model import Task
 
 Role = tuple[str, int]
@@ -86,6 +86,38 @@ def missing_facts(
         if len(out) >= MAX_FACTS:
             break
     return out[:MAX_FACTS]
+
+
+def second_value(task: Task, atom: Atom) -> bool:
+    """Whether `atom` gives an object a second fact in a place where the actions never give
+    it one more (one_per): `lift-at(slow0-0, n1)` where the lift is at n2, and every move
+    that puts a lift somewhere takes it from where it was. A plan may use such a fact (a
+    lift at two floors), but it is no fact the task lacks."""
+    assert task.problem is not None
+    have = {
+        (j, f.args[j]) for f in task.problem.init if f.pred == atom.pred for j in range(len(f.args))
+    }
+    return any((j, t) in have and one_per(task, atom.pred, j) for j, t in enumerate(atom.args))
+
+
+def one_per(task: Task, pred: str, j: int) -> bool:
+    """Whether no action raises the number of `pred` facts with a given term in place j:
+    every action that adds one, unconditionally, needs and deletes one with the same term
+    there (a move from ?f1 to ?f2), and none adds one under a condition."""
+    for a in task.domain.actions:
+        for e in a.effects:
+            if isinstance(e, When) and any(
+                isinstance(x, Add) and x.atom.pred == pred for x in e.effects
+            ):
+                return False
+        needs = {x for x in conjuncts(a.precondition) if isinstance(x, Atom) and x.pred == pred}
+        gone = {e.atom for e in a.effects if isinstance(e, Del) and e.atom.pred == pred}
+        for e in a.effects:
+            if isinstance(e, Add) and e.atom.pred == pred:
+                term = e.atom.args[j]
+                if not any(x.args[j] == term for x in needs & gone):
+                    return False
+    return True
 
 
 def odd(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:

@@ -28,7 +28,7 @@ from ..missing_facts import (
     with_fact_actions,
     with_start_facts,
 )
-from ..peers import mirrored, missing_facts, missing_twins, odd
+from ..peers import mirrored, missing_facts, missing_twins, odd, second_value
 from ..static_check import instance_of, shown
 from ..virtual import at_most_one, produced
 from .calls import Caller
@@ -96,9 +96,10 @@ def missing_start(c: Caller) -> Search:
     tried: tuple[Atom, ...] = ()
     o = None
     for least, tag in ((2, START), (1, START_ONE)):
-        # a goal atom is what the task asks for, not a fact it lacks
+        # a goal atom is what the task asks for, not a fact it lacks; nor is a second
+        # floor for a lift that is at one (peers.second_value)
         found = missing_facts(c.task, list(c.task.objects), dynamic, least)
-        atoms = tuple(a for a in found if a not in wanted)
+        atoms = tuple(a for a in found if a not in wanted and not second_value(c.task, a))
         if not atoms or set(atoms) <= set(tried) or (o is not None and not _time_left(c)):
             continue
         c.progress(f"a missing initial fact: {len(atoms)} that peers have, added, give a plan?")
