@@ -138,7 +138,12 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "alternatives",
     }
     stages = [(c["stage"], c["purpose"]) for c in data["calls"] if c["purpose"] != "repair"]
-    assert stages == [(0, "reachability"), (0, "stage"), (1, "stage")]
+    # then the search for a missing initial fact: handStatus(hand1, full) tried, no plan
+    assert stages[:3] == [(0, "reachability"), (0, "stage"), (1, "stage")]
+    facts = [c for c in data["calls"][3:] if c["purpose"] == "facts"]
+    assert len(stages) == 3 + len(facts), stages
+    assert all(c["status"] == "unsolvable" for c in facts), facts
+    assert data["missing_fact"] is None
     assert any(c["purpose"] == "repair" for c in data["calls"])
     assert set(data["calls"][0]) == {
         "stage",
