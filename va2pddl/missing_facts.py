@@ -136,32 +136,17 @@ def with_fact_actions(
     """The task and its actions (the normal ones reading the copies, then one `va_fact_p`
     a predicate) in which a plan may make any of `atoms` true at `cost` a fact."""
     assert task.problem is not None
-    by_pred: dict[str, list[Atom]] = {}
-    for x in atoms:
-        by_pred.setdefault(x.pred, []).append(x)
+    by_pred = _by_predicate(atoms)
     preds = list(task.domain.predicates)
     init = list(task.problem.init)
     added: list[Action] = []
     for name, rows in by_pred.items():
         p = task.domain.predicate(name)
-        params = tuple(f"x{i}" for i in range(p.arity))
-        preds += [
-            Predicate(HAS_PREFIX + name, p.arity, False),
-            Predicate(MAY_PREFIX + name, p.arity, True),
-        ]
+        may, allowed = _may(p, rows)
+        preds += [Predicate(HAS_PREFIX + name, p.arity, False), may]
         init += [Atom(HAS_PREFIX + name, f.args) for f in task.problem.init if f.pred == name]
-        init += [Atom(MAY_PREFIX + name, x.args) for x in rows]
-        head = tuple(Var(v) for v in params)
-        added.append(
-            Action(
-                FACT_PREFIX + name,
-                params,
-                Atom(MAY_PREFIX + name, head),
-                (Add(Atom(HAS_PREFIX + name, head)),),
-                cost,
-                kind="fact",
-            )
-        )
+        init += allowed
+        added.append(_fact_action(p, HAS_PREFIX + name, cost))
     copied = set(by_pred)
     normal = tuple(_reading_copies(a, copied) for a in task.domain.actions)
     goal = tuple(_formula(g, copied) for g in task.problem.goal)
@@ -181,31 +166,48 @@ def with_start_facts(
     which a plan may delete, and a precondition may read negated)."""
     assert task.problem is not None
     token = Atom(FRESH, ())
-    by_pred: dict[str, list[Atom]] = {}
-    for x in atoms:
-        by_pred.setdefault(x.pred, []).append(x)
     preds = [*task.domain.predicates, Predicate(FRESH, 0, False)]
     init = [*task.problem.init, token]
     added: list[Action] = []
-    for name, rows in by_pred.items():
+    for name, rows in _by_predicate(atoms).items():
         p = task.domain.predicate(name)
-        head = tuple(Var(f"x{i}") for i in range(p.arity))
-        preds.append(Predicate(MAY_PREFIX + name, p.arity, True))
-        init += [Atom(MAY_PREFIX + name, x.args) for x in rows]
-        added.append(
-            Action(
-                FACT_PREFIX + name,
-                tuple(v.name for v in head),
-                And((Atom(MAY_PREFIX + name, head), token)),
-                (Add(Atom(name, head)),),
-                cost,
-                kind="fact",
-            )
-        )
+        may, allowed = _may(p, rows)
+        preds.append(may)
+        init += allowed
+        added.append(_fact_action(p, name, cost, token))
     normal = tuple(replace(a, effects=(*a.effects, Del(token))) for a in task.domain.actions)
     domain = replace(task.domain, predicates=tuple(preds))
     problem = replace(task.problem, init=tuple(init))
     return Task(domain, problem), normal + tuple(added)
+
+
+def _by_predicate(atoms: tuple[Atom, ...]) -> dict[str, list[Atom]]:
+    by_pred: dict[str, list[Atom]] = {}
+    for x in atoms:
+        by_pred.setdefault(x.pred, []).append(x)
+    return by_pred
+
+
+def _may(p: Predicate, rows: list[Atom]) -> tuple[Predicate, list[Atom]]:
+    """The static `va_may_p` and its facts: those of `rows` a plan may make true."""
+    return Predicate(MAY_PREFIX + p.name, p.arity, True), [
+        Atom(MAY_PREFIX + p.name, x.args) for x in rows
+    ]
+
+
+def _fact_action(p: Predicate, adds: str, cost: int, also: Atom | None = None) -> Action:
+    """`va_fact_p(x0, ...)`: where `va_may_p(x0, ...)` (and `also`) holds, it makes
+    `adds(x0, ...)` true at `cost`."""
+    head = tuple(Var(f"x{i}") for i in range(p.arity))
+    may = Atom(MAY_PREFIX + p.name, head)
+    return Action(
+        FACT_PREFIX + p.name,
+        tuple(v.name for v in head),
+        may if also is None else And((may, also)),
+        (Add(Atom(adds, head)),),
+        cost,
+        kind="fact",
+    )
 
 
 def added_facts(steps) -> tuple[Atom, ...]:

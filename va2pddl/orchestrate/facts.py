@@ -100,7 +100,9 @@ def missing_start(c: Caller) -> Search:
         # floor for a lift that is at one (peers.second_value)
         found = missing_facts(c.task, list(c.task.objects), dynamic, least)
         atoms = tuple(a for a in found if a not in wanted and not second_value(c.task, a))
-        if not atoms or set(atoms) <= set(tried) or (o is not None and not _time_left(c)):
+        if o is not None and not _time_left(c):
+            break
+        if not atoms or set(atoms) <= set(tried):
             continue
         c.progress(f"a missing initial fact: {len(atoms)} that peers have, added, give a plan?")
         o = _call(c, atoms, tag, with_start_facts)
