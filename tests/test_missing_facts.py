@@ -711,3 +711,25 @@ def test_a_second_place_is_no_missing_fact_where_the_actions_never_give_one(tmp_
     assert not second_value(go_only, atom("at(box2,p1)"))  # box2 is nowhere
     assert not one_per(task, "at", 0)  # drop
     assert not second_value(task, atom("at(box1,p2)"))
+
+
+def test_an_action_for_other_objects_does_not_give_an_object_a_second_place(tmp_path):
+    """`drop` adds an `at` without taking one, but only for a crate: for a cart, every
+    action that puts it somewhere takes it from where it was, so a cart at a second place
+    is no missing fact (transport without `drive`: no truck at two places)."""
+    from va2pddl.peers import one_per, second_value
+
+    domain = MOVES_DOMAIN.replace("(:types thing place)", "(:types crate cart - thing place)")
+    domain = domain.replace("(?t - thing ?p - place)", "(?t - crate ?p - place)")
+    problem = """(define (problem carts) (:domain moves)
+  (:objects c1 - crate k1 - cart p1 p2 - place)
+  (:init (at k1 p1) (held c1) (road p1 p2))
+  (:goal (and (at c1 p2))))
+"""
+    (tmp_path / "domain.pddl").write_text(domain)
+    (tmp_path / "problem.pddl").write_text(problem)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    assert not one_per(task, "at", 0) and not one_per(task, "at", 0, "c1")
+    assert one_per(task, "at", 0, "k1")
+    assert second_value(task, atom("at(k1,p2)"))  # k1 is at p1, and only `go` moves it
+    assert not second_value(task, atom("at(c1,p1)"))

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections import Counter
 from itertools import islice, product
 
-from .dsl.syntax import Add, Atom, Const, Del, When, conjuncts
+from .dsl.syntax import Add, Atom, Const, Del, Var, When, conjuncts
 from .model import Task
 
 Role = tuple[str, int]
@@ -97,17 +97,38 @@ def second_value(task: Task, atom: Atom) -> bool:
     have = {
         (j, f.args[j]) for f in task.problem.init if f.pred == atom.pred for j in range(len(f.args))
     }
-    return any((j, t) in have and one_per(task, atom.pred, j) for j, t in enumerate(atom.args))
+    return any(
+        (j, t) in have and one_per(task, atom.pred, j, t.name) for j, t in enumerate(atom.args)
+    )
 
 
-def one_per(task: Task, pred: str, j: int) -> bool:
+def one_per(task: Task, pred: str, j: int, obj: str | None = None) -> bool:
     """Whether no action raises the number of `pred` facts with a given term in place j:
     every action that adds one, unconditionally, needs and deletes one with the same term
-    there (a move from ?f1 to ?f2), and none adds one under a condition."""
+    there (a move from ?f1 to ?f2), and none adds one under a condition. With `obj`, only
+    the actions whose term in place j can be that object count: not one whose parameter
+    there needs a static unary fact (a type: `package(?p)`) that the object lacks, so that
+    dropping a package does not count for a truck."""
+    assert task.problem is not None
+    static = {q.name for q in task.domain.predicates if q.static}
+    init = set(task.problem.init)
+
+    def cannot_be(a, term) -> bool:
+        if obj is None or not isinstance(term, Var):
+            return False
+        return any(
+            isinstance(x, Atom)
+            and x.args == (term,)
+            and x.pred in static
+            and Atom(x.pred, (Const(obj),)) not in init
+            for x in conjuncts(a.precondition)
+        )
+
     for a in task.domain.actions:
         for e in a.effects:
             if isinstance(e, When) and any(
-                isinstance(x, Add) and x.atom.pred == pred for x in e.effects
+                isinstance(x, Add) and x.atom.pred == pred and not cannot_be(a, x.atom.args[j])
+                for x in e.effects
             ):
                 return False
         needs = {x for x in conjuncts(a.precondition) if isinstance(x, Atom) and x.pred == pred}
@@ -115,7 +136,7 @@ def one_per(task: Task, pred: str, j: int) -> bool:
         for e in a.effects:
             if isinstance(e, Add) and e.atom.pred == pred:
                 term = e.atom.args[j]
-                if not any(x.args[j] == term for x in needs & gone):
+                if not any(x.args[j] == term for x in needs & gone) and not cannot_be(a, term):
                     return False
     return True
 
