@@ -16,6 +16,7 @@ from va2pddl.engines import PLANNERS, Outcome, Step
 from va2pddl.engines.solve import _valid
 from va2pddl.errors import PlannerChoiceError
 from va2pddl.orchestrate import stages
+from va2pddl.orchestrate.calls import RELAXATION
 from va2pddl.reach import Relaxed
 from va2pddl.virtual import ALLOWED_PREFIX, DISABLED_PREFIX, SPARE, disable
 
@@ -406,6 +407,23 @@ def test_a_pruned_call_without_a_plan_is_made_again_without_the_pruning(monkeypa
     pruned = fake.seen[1]
     facts = {str(f) for f, v in pruned.explicit_initial_values.items() if v.is_true()}
     assert f"{DISABLED_PREFIX}semi_e_robAt(room4)".lower() in {f.lower() for f in facts}
+
+
+def test_a_subgoal_the_relaxation_does_not_reach_needs_no_minimise_call(monkeypatch):
+    """The goal list's second goal robAt(room4), planned with one virtual step: without it
+    there is no plan, since the relaxed model of stage 0 does not reach robAt(room4). That
+    proof is the re-check, and no planner is called for it."""
+    _reaching(monkeypatch, frozenset([atom("robAt(room4)")]))
+    # the model computed before stage 0 (where a planner has a `large` one) lacks it
+    model = Relaxed(frozenset([atom("robAt(room1)")]), True)
+    monkeypatch.setattr(orch.calls.Caller, "_stage0_model", lambda self: model)
+    r, fake = run("rooms-case2", [NO, NO, plan(*TO_5), plan(*TO_4)], prune=True)
+    assert r.verdict == "layout" and r.minimal
+    last = r.calls[-1]
+    assert (last.goal, last.purpose, last.planner, last.stage) == (
+        "robAt(room4)", "minimise", RELAXATION, 2
+    )  # fmt: skip
+    assert len(fake.seen) == 4  # the stage calls only
 
 
 def test_statically_blocked_atoms_are_tried_last(monkeypatch):

@@ -158,7 +158,9 @@ class Caller:
         return replace(o, optimal=False)  # optimal among the one-step plans only
 
     def checks_left(self) -> int:
-        return self.max_checks - sum(c.purpose in ("minimise", "recheck") for c in self.calls)
+        return self.max_checks - sum(
+            c.purpose in ("minimise", "recheck") and c.planner != RELAXATION for c in self.calls
+        )
 
     def call(
         self,
@@ -389,7 +391,7 @@ class Caller:
         (`blocked_last`), which a run with them could take."""
         return self.blocked_last and self._unblocked is not None and self._unblocked[0] is not None
 
-    def relaxed_proof(self, goal: Goal, purpose: str = "stage") -> Outcome | None:
+    def relaxed_proof(self, goal: Goal, purpose: str = "stage", stage: int = 0) -> Outcome | None:
         """A stage-0 answer without a planner where the relaxed model, computed before stage
         0 to choose its planner (`_stage0_model`), does not reach `goal`: the proof of no
         plan that Fast Downward's translator gives before any search. For the task's own
@@ -408,7 +410,7 @@ class Caller:
             init = set(p.init)
             if all(isinstance(g, Not) or g in found.atoms or g in init for g in goal):
                 return None
-        return self._relaxed_no_plan(0, goal, purpose=purpose)
+        return self._relaxed_no_plan(stage, goal, purpose=purpose)
 
     def relaxed_stage_proof(self, stage: int, kinds: tuple[str, ...], goal: Goal) -> Outcome | None:
         """Where the relaxed model computed before stage 0 did not reach the task's goal
@@ -436,7 +438,8 @@ class Caller:
         self.calls.append(
             Call(stage, shown, o.status, seconds, round(inside, 3), RELAXATION, purpose)
         )
-        self.progress(f"  planning for {shown}: no plan, {RELAXED_WHY}{said}")
+        what = "" if purpose == "stage" else f"{purpose}: "
+        self.progress(f"  {what}planning for {shown}: no plan, {RELAXED_WHY}{said}")
         return o
 
     def _reach(self, stage: int) -> frozenset[Atom] | None:

@@ -47,7 +47,8 @@ def minimise(
 ) -> Reduced:
     """Reduce the plan's virtual steps to a subset-minimal set, within the run's budget of
     re-check calls. `none_without_virtual`: the goal is known to have no plan with the
-    normal actions alone (stage 0's proof), so the last step needs no call."""
+    normal actions alone (stage 0's proof), so the last step needs no call; nor does it
+    where the relaxed model of stage 0 does not reach the goal (Caller.relaxed_proof)."""
     if outcome.optimal:
         return Reduced(outcome, True)
     assert outcome.plan is not None
@@ -69,8 +70,8 @@ def minimise(
         v = todo[0]
         tested.add(v)
         rest = frozenset(steps) - {v}
-        if not rest and none_without_virtual:
-            continue
+        if not rest and (none_without_virtual or c.relaxed_proof(goal, "minimise", stage)):
+            continue  # no plan without any virtual step: known, or the relaxation proves it
         if c.checks_left() <= 0:
             c.progress("  re-check budget spent: the virtual steps may not be minimal")
             return Reduced(current, False, tuple(dropped))
