@@ -733,3 +733,26 @@ def test_an_action_for_other_objects_does_not_give_an_object_a_second_place(tmp_
     assert one_per(task, "at", 0, "k1")
     assert second_value(task, atom("at(k1,p2)"))  # k1 is at p1, and only `go` moves it
     assert not second_value(task, atom("at(c1,p1)"))
+
+
+def test_candidates_left_out_take_no_place_under_the_bound(tmp_path):
+    """Eight of fifteen things are at a place and seven are nowhere: up to three places
+    each (peers.PER_PLACE) is 21 facts, cut at MAX_FACTS. The facts that `keep` leaves out
+    are left out before the cut, so the bound is filled with ones kept."""
+    from va2pddl.peers import MAX_FACTS, missing_facts
+
+    things = [f"t{i}" for i in range(15)]
+    places = [f"p{i}" for i in range(8)]
+    at = " ".join(f"(at t{i} p{i})" for i in range(8))
+    problem = f"""(define (problem many) (:domain moves)
+  (:objects {" ".join(things)} - thing {" ".join(places)} - place)
+  (:init {at} (road p0 p1))
+  (:goal (and (at t0 p1))))
+"""
+    (tmp_path / "domain.pddl").write_text(MOVES_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(problem)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    everything = missing_facts(task, things, {"at"})
+    assert len(everything) == MAX_FACTS and everything[0].args[0].name == "t8"
+    kept = missing_facts(task, things, {"at"}, keep=lambda a: a.args[0].name != "t8")
+    assert len(kept) == MAX_FACTS and all(a.args[0].name != "t8" for a in kept)

@@ -21,6 +21,7 @@ candidates follow from the cause.
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 from itertools import islice, product
 
 from .dsl.syntax import Add, Atom, Const, Del, Var, When, conjuncts
@@ -67,10 +68,15 @@ class Peers:
 
 
 def missing_facts(
-    task: Task, objects: list[str], preds: set[str] | None = None, least: int = 2
+    task: Task,
+    objects: list[str],
+    preds: set[str] | None = None,
+    least: int = 2,
+    keep: Callable[[Atom], bool] | None = None,
 ) -> list[Atom]:
     """For each object in `objects` (in that order), the facts its peers suggest, of
-    `preds` only where given; `least`: the peers a lack needs (Peers)."""
+    `preds` only where given, and where given only those that `keep` keeps (before the
+    MAX_FACTS cut); `least`: the peers a lack needs (Peers)."""
     assert task.problem is not None
     peers = Peers(task, least)
     have = set(task.problem.init)
@@ -81,7 +87,7 @@ def missing_facts(
                 continue
             seen = peers.facts[(pred, i)]
             for atom in islice(_completed(pred, i, o, seen, mates), PER_PLACE):
-                if atom not in have and atom not in out:
+                if atom not in have and atom not in out and (keep is None or keep(atom)):
                     out.append(atom)
         if len(out) >= MAX_FACTS:
             break

@@ -93,13 +93,16 @@ def missing_start(c: Caller) -> Search:
     assert c.task.problem is not None
     dynamic = {p.name for p in c.task.domain.predicates if not p.static}
     wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
+
+    # a goal atom is what the task asks for, not a fact it lacks; nor is a second floor
+    # for a lift that is at one (peers.second_value)
+    def keep(a: Atom) -> bool:
+        return a not in wanted and not second_value(c.task, a)
+
     tried: tuple[Atom, ...] = ()
     o = None
     for least, tag in ((2, START), (1, START_ONE)):
-        # a goal atom is what the task asks for, not a fact it lacks; nor is a second
-        # floor for a lift that is at one (peers.second_value)
-        found = missing_facts(c.task, list(c.task.objects), dynamic, least)
-        atoms = tuple(a for a in found if a not in wanted and not second_value(c.task, a))
+        atoms = tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
         if o is not None and not _time_left(c):
             break
         if not atoms or set(atoms) <= set(tried):
