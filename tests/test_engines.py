@@ -266,3 +266,26 @@ def test_the_shared_translation_of_fd_greedy_skips_the_reordering_and_engines_sh
     assert f"shared translation: {SKIP_REORDERING}" in line
     line = next(ln for ln in r.output.splitlines() if ln.strip().startswith("lama+blind:"))
     assert "on a large task: fd-ff-first" in line
+
+
+def test_a_planner_process_gets_what_is_left_of_the_calls_limit():
+    """UP gives the process the whole timeout from its own start; with within_deadline it
+    gets what is left of the call's limit, so the time before the process (UP writing the
+    PDDL files, a race's turn) is inside the limit."""
+    import time
+    from types import SimpleNamespace
+
+    from unified_planning.engines import pddl_planner
+
+    from va2pddl.engines import up_inside
+
+    engine = SimpleNamespace(_process=None)
+    up_inside.within_deadline(engine, 1.0)
+    time.sleep(0.5)  # as if the PDDL files took half a second to write
+    start = time.perf_counter()
+    timed_out, _out, _code = pddl_planner.run_command(engine, ["sleep", "5"], timeout=1.0)
+    assert timed_out and time.perf_counter() - start < 0.9
+    other = SimpleNamespace(_process=None)  # no deadline: UP's own timeout
+    start = time.perf_counter()
+    timed_out, _out, _code = pddl_planner.run_command(other, ["sleep", "5"], timeout=0.3)
+    assert timed_out and time.perf_counter() - start >= 0.3

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -156,6 +157,7 @@ def explain(
     `missing_fact`: after the verdict, a static fact whose addition gives a plan
     (orchestrate/facts.py); None: on in the fast mode only.
     """
+    began = time.perf_counter()  # `timeout` counts from here: making the virtual actions is in it
     if task.problem is None:
         raise Va2pddlError("no problem to explain: give a file with 'init' and 'goal' blocks")
     if max_checks < 0:
@@ -179,7 +181,7 @@ def explain(
         solver,
         p,
         first,
-        timeout,
+        None if timeout is None else timeout - (time.perf_counter() - began),
         call_timeout,
         progress,
         prune=pruning,

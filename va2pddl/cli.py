@@ -431,7 +431,7 @@ def explain_cmd(
                 planner,
                 max_steps,
                 tuple(no_virtual or ()),
-                timeout,
+                _left(timeout),
                 call_timeout,
                 progress=progress,
                 mode=mode.value,
@@ -457,6 +457,16 @@ def explain_cmd(
     except Va2pddlError as exc:
         _fail(exc)
     _report(e, fmt, output)
+
+
+def _left(timeout: float | None) -> float | None:
+    """What is left of a run's `--timeout` once the files are read: the limit counts from
+    the start of the process (va2pddl.STARTED)."""
+    import time
+
+    from . import STARTED
+
+    return None if timeout is None else max(timeout - (time.perf_counter() - STARTED), 0.01)
 
 
 def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:

@@ -13,6 +13,11 @@ unified-planning or up-fast-downward breaks one module loudly (tests/test_engine
    holds the turn while UP writes its PDDL files and while UP reads its plan, and gives it
    up while its planner runs. UP's PDDL planners do the first before they ask for the
    command (`_get_cmd`) and the second in `_plan_from_file`.
+4. UP gives a PDDL planner's process the whole `timeout`, counted from the process's
+   start, after UP wrote the PDDL files (and, in a race, after the call waited for its
+   turn). On bag-gripper of the unsolvability competition that was 1.1 s past the limit
+   of every call. `within_deadline` makes the process get what is left of the call's
+   limit, counted from when the call began (`pddl_planner.run_command` reads it).
 """
 
 from __future__ import annotations
@@ -20,7 +25,10 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import time
 from collections.abc import Callable
+
+from unified_planning.engines import pddl_planner
 
 _DRIVER = "fast-downward.py"
 
@@ -77,3 +85,22 @@ def take_turns(engine, give: Callable[[], None], take: Callable[[], None]) -> bo
 
     engine._get_cmd, engine._plan_from_file = cmd, plan
     return True
+
+
+_RUN_COMMAND = pddl_planner.run_command
+
+
+def within_deadline(engine, seconds: float | None) -> None:
+    """The planner process of `engine` gets what is left of `seconds` from now, where UP
+    would give it `seconds` from its own start (point 4)."""
+    if seconds is None:
+        return
+    engine._va2pddl_deadline = time.perf_counter() + seconds
+    pddl_planner.run_command = _run_command
+
+
+def _run_command(engine, cmd, output_stream=None, timeout=None):
+    deadline = getattr(engine, "_va2pddl_deadline", None)
+    if deadline is not None and timeout is not None:
+        timeout = max(min(timeout, deadline - time.perf_counter()), 0.01)
+    return _RUN_COMMAND(engine, cmd, output_stream=output_stream, timeout=timeout)

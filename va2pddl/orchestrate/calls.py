@@ -178,8 +178,6 @@ class Caller:
         planner = self._planner(stage)
         shown = show_goal(goal) + tag
         limit = self._remaining()
-        if within is not None and (limit is None or within < limit):
-            limit = within
         if limit is not None and limit <= 0:
             outcome = Outcome("timeout", planner.name, reason="the total time limit was reached")
         else:
@@ -187,7 +185,12 @@ class Caller:
             self.progress(
                 f"  {what}planning for {shown} with {planner.name} ({len(actions)} action schemas)"
             )
-            outcome = (via or self.solver)(to_up(task, actions), planner, limit)
+            problem = to_up(task, actions)
+            limit = self._remaining()  # the UP problem's building is inside the limit
+            if within is not None and (limit is None or within < limit):
+                limit = within
+            limit = None if limit is None else max(limit, 0.01)
+            outcome = (via or self.solver)(problem, planner, limit)
         self.calls.append(
             Call(
                 stage,
