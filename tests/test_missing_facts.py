@@ -756,3 +756,44 @@ def test_candidates_left_out_take_no_place_under_the_bound(tmp_path):
     assert len(everything) == MAX_FACTS and everything[0].args[0].name == "t8"
     kept = missing_facts(task, things, {"at"}, keep=lambda a: a.args[0].name != "t8")
     assert len(kept) == MAX_FACTS and all(a.args[0].name != "t8" for a in kept)
+
+
+LIFTS_DOMAIN = """(define (domain lifts)
+  (:requirements :strips :typing)
+  (:types lift floor)
+  (:predicates (at ?l - lift ?f - floor) (reach ?l - lift ?f - floor) (served ?f - floor))
+  (:action go
+    :parameters (?l - lift ?a ?b - floor)
+    :precondition (and (at ?l ?a) (reach ?l ?b))
+    :effect (and (at ?l ?b) (not (at ?l ?a))))
+  (:action serve
+    :parameters (?l - lift ?f - floor)
+    :precondition (at ?l ?f)
+    :effect (served ?f)))
+"""
+
+
+def test_a_candidate_fact_meets_its_predicates_static_requirement(tmp_path):
+    """`at`'s requirement, inferred from `go`, holds where the lift can reach the floor,
+    and l1 starts at a floor it can reach: lift l2, at no floor, may lack at(l2, f2), but
+    not at(l2, f1), which it cannot reach (elevators: a lift at a floor it cannot reach
+    was told "initial fact missing")."""
+    from va2pddl.peers import meets_requirement
+
+    problem = """(define (problem two) (:domain lifts)
+  (:objects l1 l2 - lift f1 f2 - floor)
+  (:init (at l1 f1) (reach l1 f1) (reach l1 f2) (reach l2 f2))
+  (:goal (and (served f1) (served f2))))
+"""
+    (tmp_path / "domain.pddl").write_text(LIFTS_DOMAIN)
+    (tmp_path / "problem.pddl").write_text(problem)
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    assert "reach" in str(task.domain.by_name["at"].requirement)
+    assert meets_requirement(task, atom("at(l2,f2)"))
+    assert not meets_requirement(task, atom("at(l2,f1)"))
+    assert meets_requirement(task, atom("served(f1)"))  # no requirement but the type
+    # where an initial fact does not meet R (l1 starts at a floor it cannot reach), R is
+    # no rule the initial facts follow, and it rules nothing out
+    (tmp_path / "problem.pddl").write_text(problem.replace("(reach l1 f1) ", ""))
+    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    assert meets_requirement(task, atom("at(l2,f1)"))

@@ -24,7 +24,7 @@ from collections import Counter
 from collections.abc import Callable
 from itertools import islice, product
 
-from .dsl.syntax import Add, Atom, Const, Del, Var, When, conjuncts
+from .dsl.syntax import Add, Atom, Const, Del, Not, Var, When, conjuncts, dnf
 from .model import Task
 
 Role = tuple[str, int]
@@ -106,6 +106,37 @@ def second_value(task: Task, atom: Atom) -> bool:
     return any(
         (j, t) in have and one_per(task, atom.pred, j, t.name) for j, t in enumerate(atom.args)
     )
+
+
+def meets_requirement(task: Task, atom: Atom) -> bool:
+    """Whether `atom` meets the static requirement R of its dynamic predicate (paper Sec.
+    3), where every initial fact of that predicate meets it: an elevator at a floor it
+    cannot reach (`reachable-floor(slow1-0, n1)` false), where every lift starts at a floor
+    it can reach, is no fact the task lacks. From PDDL, R is inferred from the actions
+    that add the predicate, and the initial facts need not follow it (grid's keys lie
+    where the robot is not): R then rules nothing out. A literal with a variable that R
+    does not bind counts as holding."""
+    assert task.problem is not None
+    pred = task.domain.by_name.get(atom.pred)
+    if pred is None or pred.requirement is None:
+        return True
+    init = set(task.problem.init)
+    conjunctions = dnf(pred.requirement)
+
+    def meets(a: Atom) -> bool:
+        theta = dict(zip(pred.params, (str(t) for t in a.args), strict=False))
+
+        def holds(lit: Atom | Not) -> bool:
+            x = lit.atom if isinstance(lit, Not) else lit
+            args = [theta.get(t.name) if isinstance(t, Var) else t.name for t in x.args]
+            if None in args:
+                return True
+            ground = Atom(x.pred, tuple(Const(str(v)) for v in args))
+            return (ground in init) != isinstance(lit, Not)
+
+        return any(all(holds(lit) for lit in conj) for conj in conjunctions)
+
+    return meets(atom) or not all(meets(f) for f in init if f.pred == atom.pred)
 
 
 def one_per(task: Task, pred: str, j: int, obj: str | None = None) -> bool:

@@ -28,7 +28,7 @@ from ..missing_facts import (
     with_fact_actions,
     with_start_facts,
 )
-from ..peers import mirrored, missing_facts, missing_twins, odd, second_value
+from ..peers import meets_requirement, mirrored, missing_facts, missing_twins, odd, second_value
 from ..static_check import instance_of, shown
 from ..virtual import at_most_one, produced
 from .calls import Caller
@@ -95,9 +95,10 @@ def missing_start(c: Caller) -> Search:
     wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
 
     # a goal atom is what the task asks for, not a fact it lacks; nor is a second floor
-    # for a lift that is at one (peers.second_value)
+    # for a lift that is at one (peers.second_value), or a floor it cannot reach (its
+    # predicate's static requirement: peers.meets_requirement)
     def keep(a: Atom) -> bool:
-        return a not in wanted and not second_value(c.task, a)
+        return a not in wanted and not second_value(c.task, a) and meets_requirement(c.task, a)
 
     tried: tuple[Atom, ...] = ()
     o = None
