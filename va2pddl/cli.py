@@ -6,6 +6,7 @@ import json
 import shutil
 import signal
 import sys
+import time
 from enum import Enum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -417,6 +418,7 @@ def explain_cmd(
 ) -> None:
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
     which changes, each checked by a planner, would make a plan exist."""
+    began = time.perf_counter()  # --timeout counts from here: reading the files is in it
     from . import api
     from .progress import Progress
     from .repair import Bounds
@@ -431,7 +433,7 @@ def explain_cmd(
                 planner,
                 max_steps,
                 tuple(no_virtual or ()),
-                _left(timeout),
+                _left(timeout, began),
                 call_timeout,
                 progress=progress,
                 mode=mode.value,
@@ -459,14 +461,11 @@ def explain_cmd(
     _report(e, fmt, output)
 
 
-def _left(timeout: float | None) -> float | None:
-    """What is left of a run's `--timeout` once the files are read: the limit counts from
-    the start of the process (va2pddl.STARTED)."""
-    import time
-
-    from . import STARTED
-
-    return None if timeout is None else max(timeout - (time.perf_counter() - STARTED), 0.01)
+def _left(timeout: float | None, began: float) -> float | None:
+    """What is left of a command's `--timeout` once the files are read, counted from
+    `began`, the start of the command (not of the process: the app may run many commands,
+    as the tests do)."""
+    return None if timeout is None else max(timeout - (time.perf_counter() - began), 0.01)
 
 
 def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
