@@ -25,7 +25,8 @@ from collections.abc import Callable
 from itertools import islice, product
 
 from .dsl.syntax import Add, Atom, Const, Del, Not, Var, When, conjuncts, dnf
-from .model import Task
+from .model import Task, facts_by_predicate
+from .virtual import admitted
 
 Role = tuple[str, int]
 
@@ -148,18 +149,13 @@ def one_per(task: Task, pred: str, j: int, obj: str | None = None) -> bool:
     dropping a package does not count for a truck."""
     assert task.problem is not None
     static = {q.name for q in task.domain.predicates if q.static}
-    init = set(task.problem.init)
+    facts = facts_by_predicate(task.problem)
 
     def cannot_be(a, term) -> bool:
-        if obj is None or not isinstance(term, Var):
+        if obj is None:
             return False
-        return any(
-            isinstance(x, Atom)
-            and x.args == (term,)
-            and x.pred in static
-            and Atom(x.pred, (Const(obj),)) not in init
-            for x in conjuncts(a.precondition)
-        )
+        pre = tuple(conjuncts(a.precondition))
+        return obj not in admitted((term,), pre, static, facts, task.objects)[0]
 
     for a in task.domain.actions:
         for e in a.effects:
