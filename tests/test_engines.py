@@ -280,7 +280,7 @@ def test_a_planner_process_gets_what_is_left_of_the_calls_limit():
     from va2pddl.engines import up_inside
 
     engine = SimpleNamespace(_process=None)
-    up_inside.within_deadline(engine, 1.0)
+    up_inside.within_deadline(engine, time.perf_counter() + 1.0)
     time.sleep(0.5)  # as if the PDDL files took half a second to write
     start = time.perf_counter()
     timed_out, _out, _code = pddl_planner.run_command(engine, ["sleep", "5"], timeout=1.0)

@@ -246,7 +246,7 @@ def _solve_once(
             engine.skip_checks = True  # our registry, not the engine's claim, decides support
             up_inside.private_sas_file(engine)
             up_inside.take_turns(engine, turn.give, turn.take)
-            up_inside.within_deadline(engine, None if timeout is None else timeout - _since(start))
+            up_inside.within_deadline(engine, None if timeout is None else start + timeout)
             started(p.name, engine)
             _RUNNING[engine] = threading.get_ident()
             try:
@@ -266,10 +266,6 @@ def _solve_once(
         return Outcome("error", p.name, reason="the race was decided before it started")
     finally:
         turn.drop()
-
-
-def _since(start: float) -> float:
-    return time.perf_counter() - start
 
 
 def outcome_of(problem: Problem, p: Planner, result, log: str, seconds, in_planner) -> Outcome:

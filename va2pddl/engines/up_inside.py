@@ -90,12 +90,13 @@ def take_turns(engine, give: Callable[[], None], take: Callable[[], None]) -> bo
 _RUN_COMMAND = pddl_planner.run_command
 
 
-def within_deadline(engine, seconds: float | None) -> None:
-    """The planner process of `engine` gets what is left of `seconds` from now, where UP
-    would give it `seconds` from its own start (point 4)."""
-    if seconds is None:
+def within_deadline(engine, deadline: float | None) -> None:
+    """The planner process of `engine` gets what is left until `deadline` (a
+    `time.perf_counter()` time), where UP would give it the whole timeout from its own
+    start (point 4)."""
+    if deadline is None:
         return
-    engine._va2pddl_deadline = time.perf_counter() + seconds
+    engine._va2pddl_deadline = deadline
     pddl_planner.run_command = _run_command
 
 
