@@ -36,6 +36,15 @@ from .conftest import TEMPLATES, template
 from .test_orchestrate import NO, Scripted, atom, plan
 
 PDDL = TEMPLATES / "pddl"
+
+
+def _pddl_task(tmp_path, domain: str, problem: str):
+    """The task of these PDDL texts, written to domain.pddl and problem.pddl."""
+    (tmp_path / "domain.pddl").write_text(domain)
+    (tmp_path / "problem.pddl").write_text(problem)
+    return api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+
+
 NO_REPAIR = Bounds(0)
 NO_WAY = (PDDL / "roads" / "domain.pddl", PDDL / "roads" / "problem_no_way.pddl")
 NO_CITY = (PDDL / "logistics" / "domain.pddl", PDDL / "logistics" / "problem_no_city.pddl")
@@ -440,9 +449,7 @@ def test_a_lack_that_an_action_schema_could_fill_is_searched_for_a_missing_fact(
     effect, and ok(p1), the fact this task lacks, gives a plan another way: the search
     runs and names it (woodworking without is-smooth(smooth) ended with a
     lack on a board's surface and no word of the fact)."""
-    (tmp_path / "domain.pddl").write_text(FINISH_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(FINISH_PROBLEM)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, FINISH_DOMAIN, FINISH_PROBLEM)
     e = api.explain(task, repair=NO_REPAIR)
     assert e.status == "lack_of_action", e.text
     assert "no action makes ready(b1) true" in e.text, e.text
@@ -471,9 +478,7 @@ def test_the_twin_of_a_fact_of_a_two_way_relation_is_tried_first(tmp_path):
     link(d, c), the twin of link(c, d), is the one missing fact tried first. Among all
     eleven candidates a planner took a shortcut from d straight to a, which no road map
     has; the report names the road back instead."""
-    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LINKS_DOMAIN, LINKS_PROBLEM)
     found = near_misses(task).atoms
     assert len(found) == 11 and mirrored(task, found) == (atom("link(d,c)"),)
     fake = Scripted([NO, NO])
@@ -553,9 +558,7 @@ def test_the_twins_the_facts_lack_are_of_the_form_most_facts_twins_have(tmp_path
 def test_the_lacking_twins_are_tried_where_a_bound_cut_the_near_misses(tmp_path, monkeypatch):
     """Where the near misses are cut by a bound and hold nothing (sokoban's MOVE-DIR, which
     relates all of move's parameters), the twin that the facts lack is still tried."""
-    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LINKS_DOMAIN, LINKS_PROBLEM)
     monkeypatch.setattr(facts, "near_misses", lambda _t: Candidates((), True))
     fake = Scripted([NO])
     c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
@@ -571,9 +574,7 @@ def test_the_lacking_twins_are_tried_where_a_bound_cut_the_near_misses(tmp_path,
 def test_a_lacking_twin_that_runs_out_leaves_the_near_misses_their_call(tmp_path, monkeypatch):
     """The lacking twins are no near misses: their call running out of time ends nothing,
     and the near misses' own call still proves that none of them gives a plan."""
-    (tmp_path / "domain.pddl").write_text(LINKS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(LINKS_PROBLEM)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LINKS_DOMAIN, LINKS_PROBLEM)
     near = (atom("link(d,a)"), atom("link(a,d)"))
     monkeypatch.setattr(facts, "near_misses", lambda _t: Candidates(near, False))
     fake = Scripted([Outcome("timeout", "fake", seconds=5.0), NO])
@@ -608,9 +609,7 @@ LAMPS_PROBLEM = """(define (problem dark) (:domain lamps)
 
 
 def lamps(tmp_path):
-    (tmp_path / "domain.pddl").write_text(LAMPS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(LAMPS_PROBLEM)
-    return api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    return _pddl_task(tmp_path, LAMPS_DOMAIN, LAMPS_PROBLEM)
 
 
 def test_a_fact_added_at_the_start_is_added_before_the_first_normal_step(tmp_path):
@@ -663,9 +662,7 @@ def test_a_fact_that_one_peer_has_is_tried_where_two_peers_propose_none(tmp_path
     with the facts that a single peer has, finds that off(lamp2) gives a plan."""
     from va2pddl.peers import missing_facts
 
-    (tmp_path / "domain.pddl").write_text(LAMPS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(TWO_LAMPS)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LAMPS_DOMAIN, TWO_LAMPS)
     assert missing_facts(task, list(task.objects), {"on", "off"}) == []
     assert missing_facts(task, list(task.objects), {"on", "off"}, 1) == [atom("off(lamp2)")]
     e = api.explain(task, repair=NO_REPAIR)
@@ -702,9 +699,7 @@ def test_a_second_place_is_no_missing_fact_where_the_actions_never_give_one(tmp_
     adds one without taking one, so with it a second place cannot be ruled out."""
     from va2pddl.peers import one_per, second_value
 
-    (tmp_path / "domain.pddl").write_text(MOVES_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(MOVES_PROBLEM)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, MOVES_DOMAIN, MOVES_PROBLEM)
     go_only = replace(task, domain=replace(task.domain, actions=task.domain.actions[:1]))
     assert one_per(go_only, "at", 0) and not one_per(go_only, "at", 1)
     assert second_value(go_only, atom("at(box1,p2)"))  # box1 is at p1
@@ -726,9 +721,7 @@ def test_an_action_for_other_objects_does_not_give_an_object_a_second_place(tmp_
   (:init (at k1 p1) (held c1) (road p1 p2))
   (:goal (and (at c1 p2))))
 """
-    (tmp_path / "domain.pddl").write_text(domain)
-    (tmp_path / "problem.pddl").write_text(problem)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, domain, problem)
     assert not one_per(task, "at", 0) and not one_per(task, "at", 0, "c1")
     assert one_per(task, "at", 0, "k1")
     assert second_value(task, atom("at(k1,p2)"))  # k1 is at p1, and only `go` moves it
@@ -749,9 +742,7 @@ def test_candidates_left_out_take_no_place_under_the_bound(tmp_path):
   (:init {at} (road p0 p1))
   (:goal (and (at t0 p1))))
 """
-    (tmp_path / "domain.pddl").write_text(MOVES_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(problem)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, MOVES_DOMAIN, problem)
     everything = missing_facts(task, things, {"at"})
     assert len(everything) == MAX_FACTS and everything[0].args[0].name == "t8"
     kept = missing_facts(task, things, {"at"}, keep=lambda a: a.args[0].name != "t8")
@@ -785,15 +776,12 @@ def test_a_candidate_fact_meets_its_predicates_static_requirement(tmp_path):
   (:init (at l1 f1) (reach l1 f1) (reach l1 f2) (reach l2 f2))
   (:goal (and (served f1) (served f2))))
 """
-    (tmp_path / "domain.pddl").write_text(LIFTS_DOMAIN)
-    (tmp_path / "problem.pddl").write_text(problem)
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LIFTS_DOMAIN, problem)
     assert "reach" in str(task.domain.by_name["at"].requirement)
     assert meets_requirement(task, atom("at(l2,f2)"))
     assert not meets_requirement(task, atom("at(l2,f1)"))
     assert meets_requirement(task, atom("served(f1)"))  # no requirement but the type
     # where an initial fact does not meet R (l1 starts at a floor it cannot reach), R is
     # no rule the initial facts follow, and it rules nothing out
-    (tmp_path / "problem.pddl").write_text(problem.replace("(reach l1 f1) ", ""))
-    task = api.load(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+    task = _pddl_task(tmp_path, LIFTS_DOMAIN, problem.replace("(reach l1 f1) ", ""))
     assert meets_requirement(task, atom("at(l2,f1)"))
