@@ -11,6 +11,7 @@ import pytest
 
 from va2pddl import api
 from va2pddl import orchestrate as orch
+from va2pddl.bench import score
 from va2pddl.cli import app
 from va2pddl.dsl.syntax import Atom, Const, Del, Var
 from va2pddl.engines import PLANNERS, Outcome
@@ -144,14 +145,19 @@ def test_the_task_with_fact_actions_reads_the_copies():
 
 
 def test_the_fact_that_gives_a_plan_is_named():
-    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    # the second call, for another of the six candidates, proves that none gives a plan
+    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False), NO])
     found = facts.missing_fact(c)
     missing = found.missing
     assert missing is not None and found.note == "" and found.ruled_out == 0
     assert missing.fact == atom("road(depot,market)") and missing.planner == "fd-greedy"
+    assert missing.others == () and missing.others_ruled_out == 5
     assert [(x.purpose, x.goal) for x in c.calls] == [
-        ("facts", "at(crate1,market) [one static fact added]")
+        ("facts", "at(crate1,market) [one static fact added]"),
+        ("facts", "at(crate1,market) [one static fact added] [another of them]"),
     ]
+    offered = {str(f) for f in fake.seen[1].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert len(offered) == 5 and f"{MAY_PREFIX}road(depot, market)" not in offered
 
 
 def test_a_call_without_an_answer_names_no_fact_and_says_so():
@@ -168,12 +174,16 @@ def test_a_proof_that_no_one_fact_gives_a_plan_rules_every_candidate_out():
 
 
 def test_the_facts_the_stages_named_are_tried_alone_first():
-    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    c, fake = roads_caller([plan(*VIA_ROAD, optimal=False), NO])
     into_market = Atom("road", (Var("a"), Const("market")))
     missing = facts.missing_fact(c, (into_market,)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
     assert missing.not_alone == ()  # the call that found it proved nothing of the others
-    assert [x.goal for x in c.calls] == ["at(crate1,market) [one unmet static fact added]"]
+    assert missing.others_ruled_out == 2  # the call for another of the three did
+    assert [x.goal for x in c.calls] == [
+        "at(crate1,market) [one unmet static fact added]",
+        "at(crate1,market) [one unmet static fact added] [another of them]",
+    ]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
     assert offered == {
         f"{MAY_PREFIX}road(depot, market)",
@@ -183,14 +193,15 @@ def test_the_facts_the_stages_named_are_tried_alone_first():
 
 
 def test_where_the_named_facts_give_no_plan_every_candidate_is_tried():
-    c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False)])
+    c, _ = roads_caller([NO, plan(*VIA_ROAD, optimal=False), NO])
     missing = facts.missing_fact(c, (atom("road(market,market)"),)).missing
     assert missing is not None and missing.fact == atom("road(depot,market)")
     # the first call proved that the named atom, added alone, gives no plan
     assert missing.not_alone == (atom("road(market,market)"),)
-    assert [x.goal.split(" [")[1] for x in c.calls] == [
+    assert [x.goal.split(" [", 1)[1] for x in c.calls] == [
         "one unmet static fact added]",
         "one static fact added]",
+        "one static fact added] [another of them]",
     ]
 
 
@@ -216,13 +227,14 @@ def test_the_facts_that_peers_have_are_tried_before_every_candidate():
     task = api.load(*NO_BALL)
     found = near_misses(task).atoms
     assert len(found) > 1 and odd(task, found) == (atom("ball(Ball3)"),)
-    fake = Scripted([NO, plan(*WITH_BALL3, optimal=False)])
+    fake = Scripted([NO, plan(*WITH_BALL3, optimal=False), NO])
     c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
     missing = facts.missing_fact(c).missing
     assert missing is not None and missing.fact == atom("ball(Ball3)")
-    assert [x.goal.split(" [")[1] for x in c.calls] == [
+    assert [x.goal.split(" [", 1)[1] for x in c.calls] == [
         "one static fact added, that peers have]",
         "one static fact added]",
+        "one static fact added] [another of them]",
     ]
     offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
     assert offered == {f"{MAY_PREFIX}ball(Ball3)"}
@@ -254,7 +266,7 @@ def test_no_search_is_made_when_the_run_s_time_is_spent():
 
 
 def test_an_unexplained_run_with_a_missing_fact_becomes_a_static_cause():
-    c, _ = roads_caller([plan(*VIA_ROAD, optimal=False)])
+    c, _ = roads_caller([plan(*VIA_ROAD, optimal=False), NO])
     out = Run("unexplained", 3, "fd-greedy", why=Why.NO_STATIC_CAUSE, reason="none found")
     out = facts.with_missing(c, out)
     assert out.verdict == "static_unmet" and out.why is None and out.missing is not None
@@ -785,3 +797,101 @@ def test_a_candidate_fact_meets_its_predicates_static_requirement(tmp_path):
     # no rule the initial facts follow, and it rules nothing out
     task = _pddl_task(tmp_path, LIFTS_DOMAIN, problem.replace("(reach l1 f1) ", ""))
     assert meets_requirement(task, atom("at(l2,f1)"))
+
+
+# -- more than one fact, and a predicate with no initial fact --------------------------
+
+TAPS_DOMAIN = """(define (domain taps)
+  (:requirements :strips :typing)
+  (:types tap drink)
+  (:predicates (pours ?t - tap ?d - drink) (poured ?d - drink))
+  (:action pour
+    :parameters (?t - tap ?d - drink)
+    :precondition (pours ?t ?d)
+    :effect (poured ?d)))
+"""
+
+#: no tap pours d2: any one of the four taps would do
+TAPS_PROBLEM = """(define (problem dry) (:domain taps)
+  (:objects t1 t2 t3 t4 - tap d1 d2 - drink)
+  (:init (pours t1 d1) (pours t2 d1) (pours t3 d1) (pours t4 d1))
+  (:goal (poured d2)))
+"""
+
+
+def test_other_facts_that_give_a_plan_are_named_beside_the_one_found(tmp_path):
+    """The real planners: each `pours(t, d2)` gives a plan alone. After the call that
+    finds one, two more calls without the facts found before find two more (ALTERNATIVES);
+    no call is made for the fourth, and no proof is claimed."""
+    e = api.explain(_pddl_task(tmp_path, TAPS_DOMAIN, TAPS_PROBLEM), repair=NO_REPAIR)
+    m = e.missing
+    assert m is not None and len(m.others) == facts.ALTERNATIVES == 2, e.text
+    taps = {str(a) for a in (m.fact, *m.others)}
+    assert len(taps) == 3 and taps <= {f"pours(t{i},d2)" for i in range(1, 5)}, taps
+    assert m.others_ruled_out == 0
+    tags = [c.goal for c in e.calls if c.purpose == "facts"]
+    assert sum(t.endswith(facts.OTHER) for t in tags) == 2, tags
+    assert "so does adding pours(" in e.text and "the task does not tell which" in e.text
+    assert e.to_dict()["missing_fact"]["others"] == [str(a) for a in m.others]
+    assert "So does adding `pours(" in as_markdown(e)
+    assert "So does adding <code>pours(" in as_html(e)
+    report = e.to_dict()
+    found = {atom for _p, _pos, atom in score.causes(report)}
+    assert taps <= found  # the bench scores each of them as a cause
+
+
+#: MOVES_DOMAIN without `drop`, and `go` for heavy things only
+BOXES_DOMAIN = (
+    MOVES_DOMAIN[: MOVES_DOMAIN.index("  (:action drop")]
+    .replace("(held ?t - thing)", "(heavy ?t - thing)")
+    .replace("(road ?a ?b))\n", "(road ?a ?b) (heavy ?t))\n")
+    .rstrip()
+    + ")\n"
+)
+
+#: box3 is nowhere; its peers are at p1 or p2, and only from p1 a road leads to p3
+BOXES_PROBLEM = """(define (problem lost) (:domain moves)
+  (:objects box1 box2 box3 box4 box5 - thing p1 p2 p3 - place)
+  (:init (at box1 p1) (at box2 p2) (at box4 p1) (at box5 p2) (road p1 p3)
+         (heavy box1) (heavy box2) (heavy box3) (heavy box4) (heavy box5))
+  (:goal (and (at box3 p3))))
+"""
+
+
+def test_a_call_proves_that_no_other_candidate_gives_a_plan(tmp_path):
+    """The real planners: of the peers' places for box3 (the goal's own at(box3, p3) is
+    no candidate), only at(box3, p1) gives a plan; the call for another proves that
+    at(box3, p2) gives none."""
+    e = api.explain(_pddl_task(tmp_path, BOXES_DOMAIN, BOXES_PROBLEM), repair=NO_REPAIR)
+    m = e.missing
+    assert m is not None and str(m.fact) == "at(box3,p1)" and not m.static, e.text
+    assert m.others == () and m.others_ruled_out == 1, e.text
+    assert "the other candidate, added alone, gives no plan (a call proved it)" in e.text
+
+
+WALK_DOMAIN = """(define (domain walk)
+  (:requirements :strips :typing)
+  (:types spot)
+  (:predicates (here ?s - spot) (seen ?s - spot) (link ?a ?b - spot))
+  (:action step
+    :parameters (?a ?b - spot)
+    :precondition (and (here ?a) (link ?a ?b))
+    :effect (and (here ?b) (seen ?b) (not (here ?a)))))
+"""
+
+#: the walker is nowhere; s1 is seen, as the spot it started on would be
+WALK_PROBLEM = """(define (problem nowhere) (:domain walk)
+  (:objects s1 s2 s3 - spot)
+  (:init (seen s1) (link s1 s2) (link s2 s3) (link s2 s1) (link s3 s2))
+  (:goal (and (seen s3))))
+"""
+
+
+def test_a_predicate_with_no_initial_fact_is_given_the_one_its_partner_grounds(tmp_path):
+    """The real planners: `here` has no initial fact, and `step` adds `here(?b)` beside
+    `seen(?b)`; seen(s1) gives here(s1), the first fact tried (left_out.py)."""
+    e = api.explain(_pddl_task(tmp_path, WALK_DOMAIN, WALK_PROBLEM), repair=NO_REPAIR)
+    m = e.missing
+    assert m is not None and str(m.fact) == "here(s1)" and not m.static, e.text
+    tags = [c.goal for c in e.calls if c.purpose == "facts" and "initial fact" in c.goal]
+    assert tags and tags[0].endswith(facts.START_LEFT), tags

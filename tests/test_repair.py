@@ -18,11 +18,11 @@ from va2pddl.cli import app
 from va2pddl.dsl.syntax import Add, Atom, Const, Del, Not, Var
 from va2pddl.engines import PLANNERS, Outcome, Step
 from va2pddl.ground_kinds import ground_kinds as split_kinds
+from va2pddl.left_out import left_out
 from va2pddl.orchestrate import Run
 from va2pddl.orchestrate.run import Missing
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
-from va2pddl.repair.left_out import left_out
 from va2pddl.repair.schema import effects, partnered, unbalanced
 from va2pddl.static_check import Finding
 

@@ -151,6 +151,8 @@ class Explanation:
                 "planner": self.missing.planner,
                 "static": self.missing.static,
                 "not_alone": [show(a) for a in self.missing.not_alone],
+                "others": [str(a) for a in self.missing.others],
+                "others_ruled_out": self.missing.others_ruled_out,
             },
             "repairs": [r.to_dict() for r in self.repairs],
             "repair_search": None
@@ -349,6 +351,17 @@ def _missing(m: Missing | None) -> list[str]:
         f"{m.kind} missing: adding {spaced(m.fact)} to the initial state gives a plan "
         f"(found by {m.planner}; without it there is none)"
     ]
+    if m.others:
+        also = " or ".join(map(spaced, m.others))
+        out.append(
+            f"  so does adding {also}, each alone (a validated plan each): the task does not "
+            "tell which one it lacks"
+        )
+    if m.others_ruled_out:
+        n = m.others_ruled_out
+        said = "the other candidate" if n == 1 else f"no one of the {n} other candidates"
+        verb = "gives no plan" if n == 1 else "gives a plan"
+        out.append(f"  {said}, added alone, {verb} (a call proved it)")
     if m.not_alone:
         unmet = ", ".join(map(spaced, m.not_alone))
         said = "atom {}, added alone," if len(m.not_alone) == 1 else "atoms {}: each, added alone,"

@@ -4,10 +4,10 @@ removed, and restores(flaw, repairs) says whether a verified repair puts it back
 
 A cause is a virtual step's effect, a ring atom, the layout's subgoal that the normal
 actions reach alone (`reached_alone`), a goal-subset atom, an unmet static atom (issue 10,
-section 4), a literal that no action makes so (`no_action_for`) or the fact whose
-addition gives a plan (`missing_fact`). The plan's normal steps and the goal list are no
-cause, nor an unmet static atom that the report says gives no plan added alone, where it
-names a missing fact that does (`missing_fact.not_alone`).
+section 4), a literal that no action makes so (`no_action_for`) or a fact whose addition
+gives a plan (`missing_fact`, and its `others`, each validated alone). The plan's normal
+steps and the goal list are no cause, nor an unmet static atom that the report says gives
+no plan added alone, where it names a missing fact that does (`missing_fact.not_alone`).
 """
 
 from __future__ import annotations
@@ -48,7 +48,8 @@ def causes(report: dict) -> list[Cause]:
     for text in [*report.get("static_unmet", ()), *report.get("no_action_for", ())]:
         out += [c for c in literals(text) if c not in superseded]
     if missing:
-        out += literals(missing["fact"])
+        for text in [missing["fact"], *missing.get("others", ())]:
+            out += literals(text)
     return list(dict.fromkeys(out))
 
 

@@ -4,13 +4,14 @@
 The candidates are missing_facts.near_misses: static atoms that are the only static
 precondition some grounding of an action lacks; and the twins that the initial facts
 lack (peers.missing_twins), which a bound may have cut from them. A call lets a plan add
-one of them
-(`virtual.at_most_one`). Its plan is validated, and without its fact step it is a plan of
-the task with that fact added; since stage 0 proved that the task has no plan, no fewer
-facts do. A timeout claims nothing, and nor does one call's "no plan" alone. Where every
-call ends in a proof of no plan and no bound left candidates out, no one candidate gives
-a plan: the report says so, a static verdict may become a lack of action (blocked_lack),
-and the repair search skips those facts.
+one of them (`virtual.at_most_one`). Its plan is validated, and without its fact step it
+is a plan of the task with that fact added; since stage 0 proved that the task has no
+plan, no fewer facts do. Once one gives a plan, up to ALTERNATIVES more calls look for
+others among the same candidates (_with_others), since the task alone may not tell which
+one it lacks. A timeout claims nothing, and nor does one call's "no plan" alone. Where
+every call ends in a proof of no plan and no bound left candidates out, no one candidate
+gives a plan: the report says so, a static verdict may become a lack of action
+(blocked_lack), and the repair search skips those facts.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from dataclasses import dataclass, replace
 from ..defaults import FACTS_SECONDS
 from ..dsl.syntax import Atom, Not, atom_of, atoms_of
 from ..engines import Outcome
+from ..left_out import left_out
 from ..missing_facts import (
     added_facts,
     candidate_predicates,
@@ -41,6 +43,12 @@ TWIN = " [one unmet static fact added, the twin of a fact]"
 TWIN_ANY = " [one static fact added, the twin of a fact]"
 START = " [one initial fact added, that peers have]"
 START_ONE = " [one initial fact added, that a peer has]"
+START_LEFT = " [one initial fact added, of a predicate that has none]"
+ODD_NAMED = " [one unmet static fact added, that peers have]"
+#: how a call for one more fact, among the candidates of the call that found one, is tagged
+OTHER = " [another of them]"
+#: the more facts looked for, once one of a call's candidates gives a plan
+ALTERNATIVES = 2
 
 
 @dataclass(frozen=True)
@@ -72,8 +80,15 @@ def with_missing(c: Caller, out: Run) -> Run:
         out = _with_static(c, out)
     if out.missing is not None or not _time_left(c):
         return out
-    found = missing_start(c)
+    found = missing_start(c, _cause_literals(c, out))
     return replace(out, missing=found.missing) if found.missing is not None else out
+
+
+def _cause_literals(c: Caller, out: Run) -> list[Atom | Not]:
+    """The literals of the run's virtual steps, ring and subgoals (not the task's goal)."""
+    steps = c.virtual.literals(out.plan or ()).values()
+    ring = [x for g in out.ring or () for x in g]
+    return [*steps, *ring, *(x for sub in out.goal_list[1:] for x in sub)]
 
 
 def _time_left(c: Caller) -> bool:
@@ -81,15 +96,18 @@ def _time_left(c: Caller) -> bool:
     return left is None or left > 0  # else the run's time is spent: no call would be made
 
 
-def missing_start(c: Caller) -> Search:
+def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     """The initial fact of a dynamic predicate that gives the task a plan, if a call finds
-    one: among the facts that objects' peers have at the start and they lack (peers.py:
-    an airport segment neither occupied nor not_occupied, where every other segment is one
-    of them), one call in which a plan may add one of them before its first step
-    (missing_facts.with_start_facts); where it ends without a plan, one more with the
-    facts that a single peer has too (barman's left hand neither empty nor holding, where
-    the right one is empty). A plan is validated; a call without one claims nothing
-    (beyond the paper; README, "A missing initial fact")."""
+    one. First, where a true literal of `lits` (the cause's) is of a predicate that no
+    initial fact has, the facts that the atoms added beside it ground (left_out.py:
+    visitall's robot nowhere, and `visited(loc-x1-y1)` gives `at-robot(loc-x1-y1)`).
+    Then the facts that objects' peers have at the start and they lack (peers.py: an
+    airport segment neither occupied nor not_occupied, where every other segment is one
+    of them); where that call ends without a plan, one more with the facts that a single
+    peer has too (barman's left hand neither empty nor holding, where the right one is
+    empty). Each is one call in which a plan may add one of them before its first step
+    (missing_facts.with_start_facts). A plan is validated; a call without one claims
+    nothing (beyond the paper; README, "A missing initial fact")."""
     assert c.task.problem is not None
     dynamic = {p.name for p in c.task.domain.predicates if not p.static}
     wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
@@ -100,21 +118,51 @@ def missing_start(c: Caller) -> Search:
     def keep(a: Atom) -> bool:
         return a not in wanted and not second_value(c.task, a) and meets_requirement(c.task, a)
 
-    tried: tuple[Atom, ...] = ()
+    def candidates(least: int) -> tuple[Atom, ...]:
+        if least == 0:
+            return tuple(a for a in left_out(c.task, list(lits)) if a.pred in dynamic and keep(a))
+        return tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
+
+    tried: set[Atom] = set()
     o = None
-    for least, tag in ((2, START), (1, START_ONE)):
-        atoms = tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
+    for least, tag, what in (
+        (0, START_LEFT, "of a predicate that has none"),
+        (2, START, "that peers have"),
+        (1, START_ONE, "that peers have"),
+    ):
+        atoms = candidates(least)
         if o is not None and not _time_left(c):
             break
-        if not atoms or set(atoms) <= set(tried):
+        if not atoms or set(atoms) <= tried:
             continue
-        c.progress(f"a missing initial fact: {len(atoms)} that peers have, added, give a plan?")
+        c.progress(f"a missing initial fact: {len(atoms)} {what}, added, give a plan?")
         o = _call(c, atoms, tag, with_start_facts)
         facts = added_facts(o.plan or ()) if o.status == "solved" else ()
         if len(facts) == 1:
-            return Search(Missing(facts[0], o.planner, static=False), planner=o.planner)
-        tried = atoms
+            found = Missing(facts[0], o.planner, static=False)
+            return Search(_with_others(c, found, atoms, tag, with_start_facts), planner=o.planner)
+        tried |= set(atoms)
     return Search(planner=o.planner if o is not None else "")
+
+
+def _with_others(c: Caller, found: Missing, atoms: tuple[Atom, ...], tag: str, build) -> Missing:
+    """`found` with up to ALTERNATIVES more of `atoms` that, each added alone, give a plan
+    (each one call without the facts found before: barman's `dispenses(dispenser1,
+    ingredient2)`, then `dispenser2` and `dispenser3`, where the task alone cannot tell
+    which dispenser it lacks), and the number of those left that a call proved to give
+    none. A call that ends with neither adds nothing and claims nothing."""
+    others: list[Atom] = []
+    rest = [a for a in atoms if a != found.fact]
+    while rest and len(others) < ALTERNATIVES and _time_left(c):
+        o = _call(c, tuple(rest), tag + OTHER, build)
+        if o.status == "unsolvable":
+            return replace(found, others=tuple(others), others_ruled_out=len(rest))
+        facts = added_facts(o.plan or ()) if o.status == "solved" else ()
+        if len(facts) != 1:
+            break
+        others.append(facts[0])
+        rest.remove(facts[0])
+    return replace(found, others=tuple(others))
 
 
 def _with_static(c: Caller, out: Run) -> Run:
@@ -221,16 +269,19 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     )
     first = tuple(a for a in found.atoms if any(instance_of(x, a) for x in named))
     one: Outcome | None = None
+    gave: tuple[tuple[Atom, ...], str] = ((), "")  # the candidates and tag of a plan's call
     tried: set[Atom] = set()
     twins = mirrored(c.task, found.atoms)
+    peers_have = odd(c.task, found.atoms)
     # each tier's near misses are among the last tier's; the twins that the facts lack
     # (near misses none of them) are apart: their call ends the search only with a plan
     tiers = (
         (tuple(a for a in twins if a in first), TWIN, True),
+        (tuple(a for a in peers_have if a in first), ODD_NAMED, True),
         (first, NAMED, True),
         (twins, TWIN_ANY, True),
         (tuple(a for a in lacking if a not in twins), TWIN_ANY, False),
-        (odd(c.task, found.atoms), ODD, True),
+        (peers_have, ODD, True),
         (found.atoms, ONE, True),
     )
     proved: set[Atom] = set()  # each, added alone, gives no plan
@@ -242,13 +293,15 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
         proved |= set(atoms) if o.status == "unsolvable" else set()
         if nested or one is None or o.status == "solved":
             one = o
+            gave = (atoms, tag)
         if o.status == "solved" or (nested and o.status != "unsolvable"):
             break  # a plan, or a try that ran out: one with more candidates fares no better
     assert one is not None  # the near misses, or else the lacking twins, are some tier's
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
         alone = tuple(dict.fromkeys(a for a in named if a in proved))
-        return Search(Missing(fact, one.planner, not_alone=alone), planner=one.planner)
+        missing = Missing(fact, one.planner, not_alone=alone)
+        return Search(_with_others(c, missing, *gave, with_fact_actions), planner=one.planner)
     if one.status == "unsolvable":  # each call a proof, and together they tried them all
         return Search(ruled_out=0 if found.cut else len(found.atoms), planner=one.planner)
     why = f" ({one.reason})" if one.reason else ""

@@ -56,12 +56,18 @@ class Missing:
     """A fact that, added to the initial state, gives the task a plan (facts.py): a plan
     of the task with it was found and validated. `static`: of a static predicate (else a
     dynamic one's initial fact, facts.missing_start). `not_alone`: the unmet static atoms
-    that stage 3 named and that calls proved, each added alone, to give no plan."""
+    that stage 3 named and that calls proved, each added alone, to give no plan. `others`:
+    more candidates of the same call that, each added alone, give a plan too (validated;
+    the task alone does not tell which one it lacks); `others_ruled_out`: how many of the
+    candidates left after those a call proved to give no plan, each added alone (0: no
+    such proof)."""
 
     fact: Atom
     planner: str
     static: bool = True
     not_alone: tuple[Atom, ...] = ()
+    others: tuple[Atom, ...] = ()
+    others_ruled_out: int = 0
 
     @property
     def kind(self) -> str:

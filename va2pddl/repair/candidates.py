@@ -50,6 +50,7 @@ from __future__ import annotations
 from itertools import combinations, islice, product
 
 from ..dsl.syntax import Atom, Const, Not, Var, atom_of
+from ..left_out import left_out
 from ..missing_facts import covered, omitting
 from ..model import FULL, SEMI, Task, facts_by_predicate
 from ..orchestrate import Run
@@ -57,7 +58,6 @@ from ..peers import mirrored, missing_facts, odd
 from ..static_check import Finding, fill, static_join
 from ..virtual import VirtualSet
 from .changes import ADD_ACTION, ADD_EFFECT, ADD_FACT, REMOVE_FACT, REMOVE_GOAL, Change
-from .left_out import left_out
 from .schema import (
     effects,
     fits,
@@ -133,8 +133,9 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
         # a plan with it was found already (orchestrate/facts.py): it is checked first, not
         # ranked as a fact behind every effect of its size (tidybot without a goal place
         # of an object named it, and eight effects of a lack took the calls before it)
-        known: Candidate = (Change(ADD_FACT, "init", run.missing.fact),)
-        main = [known, *(c for c in main if c != known)]
+        found = (run.missing.fact, *run.missing.others)
+        known: list[Candidate] = [(Change(ADD_FACT, "init", x),) for x in found]
+        main = [*known, *(c for c in main if c not in known)]
     reach = _out_of_reach(run, task)
     rest: list[Candidate] = [(c,) for lit in reach for c in undoing(task, lit)]
     # a lack of action has them among its main candidates already, bound to its atoms

@@ -67,6 +67,9 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         fact = escape(str(e.missing.fact))
         head = f"<h2>{e.missing.kind.capitalize()} whose addition gives a plan</h2>"
         body += [head, f"<p><code>{fact}</code></p>"]
+        if e.missing.others:
+            also = " or ".join(f"<code>{escape(str(a))}</code>" for a in e.missing.others)
+            body += [f"<p>So does adding {also}, each alone: the task does not tell which.</p>"]
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes)), str(r.plan_length), str(r.plan_cost)]

@@ -86,6 +86,9 @@ def as_markdown(e: Explanation) -> str:
             "",
             f"{e.missing.kind.capitalize()} whose addition gives a plan: `{e.missing.fact}`",
         ]
+        if e.missing.others:
+            also = " or ".join(f"`{a}`" for a in e.missing.others)
+            out += ["", f"So does adding {also}, each alone: the task does not tell which."]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]

@@ -7,12 +7,14 @@ layout's own atoms are guesses. An action that adds an atom of the predicate oft
 another that names all its terms (`move` adds `at-robot(?nextpos)` and
 `visited(?nextpos)`): each initial fact of that other atom's predicate gives the grounding
 that the actions would have left (`visited(loc-x1-y1)` gives `at-robot(loc-x1-y1)`).
+They are the first initial facts tried by the search for a missing one
+(orchestrate/facts.missing_start) and the first repair candidates (repair/candidates.py).
 """
 
 from __future__ import annotations
 
-from ..dsl.syntax import Add, Atom, Const, Not, Var, atom_of
-from ..model import Task, facts_by_predicate
+from .dsl.syntax import Add, Atom, Const, Not, Var, atom_of
+from .model import Task, facts_by_predicate
 
 Literal = Atom | Not
 
