@@ -895,3 +895,31 @@ def test_a_predicate_with_no_initial_fact_is_given_the_one_its_partner_grounds(t
     assert m is not None and str(m.fact) == "here(s1)" and not m.static, e.text
     tags = [c.goal for c in e.calls if c.purpose == "facts" and "initial fact" in c.goal]
     assert tags and tags[0].endswith(facts.START_LEFT), tags
+
+
+def test_a_lacking_twin_that_matches_a_named_atom_is_tried_before_the_matching_ones(
+    tmp_path, monkeypatch
+):
+    """Unit test of the order (the calls faked): where a bound cut the near misses, as
+    sokoban's MOVE-DIR, the twin that the facts lack and a named atom matches, road(d, c),
+    is tried alone before the matching near misses."""
+    problem = """(define (problem back) (:domain moves)
+  (:objects box1 - thing a b c d - place)
+  (:init (at box1 d) (road a b) (road b a) (road b c) (road c b) (road c d))
+  (:goal (and (at box1 a))))
+"""
+    task = _pddl_task(tmp_path, MOVES_DOMAIN, problem)
+    cut = Candidates((atom("road(d,a)"), atom("road(d,b)")), cut=True)
+    monkeypatch.setattr(facts, "near_misses", lambda _task: cut)
+    tried = []
+
+    def no_plan(c, atoms, tag, build=None):
+        tried.append((tag, atoms))
+        return NO
+
+    monkeypatch.setattr(facts, "_call", no_plan)
+    c = orch.Caller(task, api.virtual(task), Scripted([]), PLANNERS["fd-greedy"])
+    found = facts.missing_fact(c, (Atom("road", (Const("d"), Var("x"))),))
+    assert found.missing is None and found.ruled_out == 0  # a bound cut the candidates
+    assert tried[0] == (facts.TWIN, (atom("road(d,c)"),)), tried
+    assert tried[1] == (facts.NAMED, cut.atoms), tried

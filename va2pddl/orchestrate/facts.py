@@ -245,16 +245,19 @@ def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
 
 def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     """The static fact that gives the task a plan, if a call found one (see Search). The
-    candidates that match an unmet
-    static atom the stages `named` are tried first: where one of them does it, it is the
-    one reported (the paper's Case 3 names isCard(key14), and keyDoor(key12, door14) would
-    do as well); among them, those that are the twin of a fact first (peers.mirrored:
-    sokoban's missing move up beside the move down, not a move that skips a cell). Then
-    the twins among all, then the twins that the facts lack and the near misses do not hold
-    (peers.missing_twins: a bound may have cut the near misses), then those that put an
-    object where its peers stand and it does not (peers.odd: grid's `place(node0-2)`,
-    where every other node is a place, before a lock of another shape); the others only
-    where those are proved not to."""
+    candidates that match an unmet static atom the stages `named` are tried first: where
+    one of them does it, it is the one reported (the paper's Case 3 names isCard(key14),
+    and keyDoor(key12, door14) would do as well). Among them, first those that are the
+    twin of a fact (peers.mirrored: sokoban's missing move up beside the move down, not a
+    move that skips a cell); then the twins that the facts lack and that match a named
+    atom (peers.missing_twins: a bound cut sokoban's `MOVE-DIR(pos-2-4, pos-2-3, dir-up)`
+    from the near misses, and the matching ones gave a move that skips a cell); then
+    those that put an object where its peers stand and it does not (peers.odd: freecell's
+    `value(diamond0, N0)`, where the 507 matching ones took the call past its bound).
+    Then the twins among all, then the twins that the facts lack and the near misses do
+    not hold, then those that peers have (grid's `place(node0-2)`, where every other node
+    is a place, before a lock of another shape); the others only where those are proved
+    not to."""
     found = near_misses(c.task)
     # the twins that the facts lack, near misses or not: where a bound cut the near misses
     # (sokoban's move-dir relates all of move's parameters), the removed one may be here
@@ -275,8 +278,12 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     peers_have = odd(c.task, found.atoms)
     # each tier's near misses are among the last tier's; the twins that the facts lack
     # (near misses none of them) are apart: their call ends the search only with a plan
+    named_lacking = tuple(
+        a for a in lacking if a not in twins and any(instance_of(x, a) for x in named)
+    )
     tiers = (
         (tuple(a for a in twins if a in first), TWIN, True),
+        (named_lacking, TWIN, False),
         (tuple(a for a in peers_have if a in first), ODD_NAMED, True),
         (first, NAMED, True),
         (twins, TWIN_ANY, True),
