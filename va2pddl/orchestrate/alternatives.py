@@ -31,7 +31,7 @@ def cause_literals(c: Caller, run: Run) -> set[Atom | Not]:
     out |= set(run.reached_alone or ())
     out |= {a for f in run.findings for a in f.unmet}
     out |= {Not(a) for f in run.findings for a in f.holding}
-    out |= {run.missing.fact} if run.missing else set()
+    out |= {run.missing.fact, *run.missing.others} if run.missing else set()
     return out
 
 
