@@ -58,10 +58,9 @@ def main() -> None:
     rows = []
     for i, task in enumerate(tasks):
         versions = [("a", args.a), ("b", args.b)]
-        got = {
-            name: run(tree, task, args.timeout, args.tag)
-            for name, tree in versions[:: 1 - 2 * (i % 2)]
-        }
+        if i % 2:  # every other task, b goes first
+            versions.reverse()
+        got = {name: run(tree, task, args.timeout, args.tag) for name, tree in versions}
         rows.append({"task": str(task.relative_to(args.set)), **got})
         print(rows[-1]["task"], got["a"]["wall"], got["b"]["wall"], flush=True)
     args.out.write_text(json.dumps(rows, indent=1) + "\n")

@@ -16,6 +16,7 @@ gives a plan: the report says so, a static verdict may become a lack of action
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from ..defaults import FACTS_SECONDS
@@ -118,21 +119,22 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     def keep(a: Atom) -> bool:
         return a not in wanted and not second_value(c.task, a) and meets_requirement(c.task, a)
 
-    def candidates(least: int) -> tuple[Atom, ...]:
-        if least == 0:
-            return tuple(a for a in left_out(c.task, list(lits)) if a.pred in dynamic and keep(a))
-        return tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
+    def left() -> tuple[Atom, ...]:
+        return tuple(a for a in left_out(c.task, list(lits)) if a.pred in dynamic and keep(a))
+
+    def peers_have(least: int) -> Callable[[], tuple[Atom, ...]]:
+        return lambda: tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
 
     tried: set[Atom] = set()
     o = None
-    for least, tag, what in (
-        (0, START_LEFT, "of a predicate that has none"),
-        (2, START, "that peers have"),
-        (1, START_ONE, "that peers have"),
+    for candidates, tag, what in (
+        (left, START_LEFT, "of a predicate that has none"),
+        (peers_have(2), START, "that peers have"),
+        (peers_have(1), START_ONE, "that peers have"),
     ):
-        atoms = candidates(least)
         if o is not None and not _time_left(c):
             break
+        atoms = candidates()
         if not atoms or set(atoms) <= tried:
             continue
         c.progress(f"a missing initial fact: {len(atoms)} {what}, added, give a plan?")
