@@ -152,6 +152,10 @@ def test_the_fact_that_gives_a_plan_is_named():
     assert missing is not None and found.note == "" and found.ruled_out == 0
     assert missing.fact == atom("road(depot,market)") and missing.planner == "fd-greedy"
     assert missing.others == () and missing.others_ruled_out == 5
+    # the plan without its fact step, for the repair search to replay; the five others
+    # are proved, each added alone, to give no plan
+    assert [str(s) for s in missing.plans[0]] == [x for x in VIA_ROAD if "va_fact" not in x]
+    assert len(found.futile) == 5 and missing.fact not in found.futile
     assert [(x.purpose, x.goal) for x in c.calls] == [
         ("facts", "at(crate1,market) [one static fact added]"),
         ("facts", "at(crate1,market) [one static fact added] [another of them]"),
@@ -168,8 +172,13 @@ def test_a_call_without_an_answer_names_no_fact_and_says_so():
 
 
 def test_a_proof_that_no_one_fact_gives_a_plan_rules_every_candidate_out():
-    c, _ = roads_caller([NO])
-    assert facts.missing_fact(c) == facts.Search(ruled_out=6, planner="fd-greedy")
+    c, fake = roads_caller([NO])
+    found = facts.missing_fact(c)
+    assert (found.missing, found.ruled_out, found.planner) == (None, 6, "fd-greedy")
+    # the six candidates that the call offered are those proved to give no plan
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert {MAY_PREFIX + str(a).replace(",", ", ") for a in found.futile} == offered
+    assert len(offered) == 6
     assert len(c.calls) == 1
 
 

@@ -374,6 +374,55 @@ def test_a_static_fact_the_fact_search_found_is_the_first_candidate():
     assert without[0] != main[0] and without[0][0].kind != "add_fact"
 
 
+def test_facts_proved_one_by_one_to_give_no_plan_are_not_candidates():
+    # the fact search's calls proved these two roads, each added alone, to give no plan,
+    # though not every candidate (Run.futile): only those two are left out
+    task, run = _no_road_into_market()
+    vset = _vset(task)
+    before = [c for x in tiers(run, task, vset) for c in x]
+    futile = frozenset({_atom("road", "farm", "market"), _atom("road", "market", "market")})
+    after = [c for x in tiers(replace(run, futile=futile), task, vset) for c in x]
+    gone = [c for c in before if len(c) == 1 and c[0].literal in futile]
+    assert len(gone) == 2 and after == [c for c in before if c not in gone]
+
+
+DEPOT_TO_MARKET = ("load(crate1, van1, depot)", "drive(van1, depot, market)")
+
+
+def _found_road(plan):
+    """The roads task and a run whose fact search found road(depot, market) with `plan`."""
+    task, run = _no_road_into_market()
+    steps = tuple(Step(s.split("(")[0], tuple(s[s.index("(") + 1 : -1].split(", "))) for s in plan)
+    fact = _atom("road", "depot", "market")
+    return task, replace(run, missing=Missing(fact, "fd-greedy", plans=(steps,))), fact
+
+
+def test_a_fact_the_fact_search_found_is_verified_by_replaying_its_plan():
+    task, run, fact = _found_road((*DEPOT_TO_MARKET, "unload(crate1, van1, market)"))
+    solver = Script(set())  # every check would end in no plan
+    r = search(run, task, _vset(task), solver, PLANNERS["fast-downward"], Bounds(want=1))
+    assert [x.changes for x in r.found] == [(Change("add_fact", "init", fact),)]
+    assert r.found[0].replayed and r.found[0].to_dict()["replayed"] is True
+    assert (r.found[0].plan_length, solver.calls, r.tried) == (3, 0, 0)
+    assert r.found[0].sentence().endswith("exists (the fact search's plan)")
+
+
+def test_a_plan_that_does_not_replay_leaves_the_fact_to_a_check():
+    # the plan stops short of the goal: UP's validator refuses it, and a check decides
+    task, run, fact = _found_road(DEPOT_TO_MARKET)
+    full = _found_road((*DEPOT_TO_MARKET, "unload(crate1, van1, market)"))[1].missing.plans[0]
+    calls = []
+
+    def solver(problem, planner, timeout):
+        calls.append(problem)
+        return Outcome("solved", planner.name, plan=full)
+
+    one = Bounds(want=1, jobs=1)
+    r = search(run, task, _vset(task), solver, PLANNERS["fast-downward"], one)
+    assert [x.changes for x in r.found] == [(Change("add_fact", "init", fact),)]
+    assert not r.found[0].replayed and (len(calls), r.tried) == (1, 1)
+
+
 def test_a_lack_with_blocked_achievers_first_tries_an_action_that_makes_the_block():
     # stage 3's lack of action with its achievers blocked (orchestrate/facts.blocked_lack):
     # an action that makes the blocking static atom lets drive reach market (grid without
@@ -422,7 +471,7 @@ class Script:
 
     def __call__(self, problem, planner, timeout):
         self.calls += 1
-        init = {str(k) for k, v in problem.initial_values.items() if v.bool_constant_value()}
+        init = {str(k) for k, v in problem.initial_values.items() if v.is_true()}
         if init & self.good:
             return Outcome("solved", planner.name, plan=(Step("move", ("roomA", "roomB")),))
         return Outcome("unsolvable", planner.name)

@@ -220,6 +220,13 @@ def added_facts(steps) -> tuple[Atom, ...]:
     return tuple(out)
 
 
+def without_facts(steps) -> tuple:
+    """The plan's steps but its fact steps (`va_fact_p(args)`): a plan of the task with
+    those facts in its initial state, where each fact step adds a fact that no action
+    deletes (the repair search replays it, repair/search.py)."""
+    return tuple(s for s in steps if not s.action.startswith(FACT_PREFIX))
+
+
 def _reading_copies(a: Action, copied: set[str]) -> Action:
     effects = tuple(
         replace(e, condition=_formula(e.condition, copied)) if isinstance(e, When) else e

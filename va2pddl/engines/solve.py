@@ -10,7 +10,9 @@ from collections.abc import Callable
 from dataclasses import replace
 
 from unified_planning.engines import PlanGenerationResultStatus as S
+from unified_planning.exceptions import UPException
 from unified_planning.model import Problem
+from unified_planning.plans import ActionInstance, SequentialPlan
 
 from ..errors import PlannerChoiceError
 from ..pddl.build import SparseProblem, environment
@@ -281,6 +283,20 @@ def outcome_of(problem: Problem, p: Planner, result, log: str, seconds, in_plann
     return Outcome(
         status, p.name, plan, p.optimal and status == "solved", seconds, reason, in_planner
     )
+
+
+def replays(problem: Problem, steps: tuple[Step, ...]) -> bool:
+    """Whether `steps`, a plan found for another task (the fact search's, with a fact
+    step), applies in order on `problem` and reaches its goal, by UP's validator."""
+    env = environment()
+    try:
+        instances = [
+            ActionInstance(problem.action(s.action), tuple(problem.object(x) for x in s.args))
+            for s in steps
+        ]
+    except UPException:  # an action or object that this problem lacks
+        return False
+    return _valid(problem, SequentialPlan(instances, env))
 
 
 def _valid(problem: Problem, plan) -> bool:

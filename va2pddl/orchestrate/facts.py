@@ -30,6 +30,7 @@ from ..missing_facts import (
     negated_predicates,
     with_fact_actions,
     with_start_facts,
+    without_facts,
 )
 from ..peers import meets_requirement, mirrored, missing_facts, missing_twins, odd, second_value
 from ..static_check import instance_of, shown
@@ -62,6 +63,7 @@ class Search:
     note: str = ""
     ruled_out: int = 0
     planner: str = ""  # the planner of the last call
+    futile: frozenset[Atom] = frozenset()  # the candidates proved, each alone, to give none
 
 
 def with_missing(c: Caller, out: Run) -> Run:
@@ -82,6 +84,8 @@ def with_missing(c: Caller, out: Run) -> Run:
     if out.missing is not None or not _time_left(c):
         return out
     found = missing_start(c, _cause_literals(c, out))
+    if found.futile:
+        out = replace(out, futile=out.futile | found.futile)
     return replace(out, missing=found.missing) if found.missing is not None else out
 
 
@@ -126,6 +130,7 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
         return lambda: tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
 
     tried: set[Atom] = set()
+    proved: set[Atom] = set()  # each, added alone, gives no plan
     o = None
     for candidates, tag, what in (
         (left, START_LEFT, "of a predicate that has none"),
@@ -141,30 +146,38 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
         o = _call(c, atoms, tag, with_start_facts)
         facts = added_facts(o.plan or ()) if o.status == "solved" else ()
         if len(facts) == 1:
-            found = Missing(facts[0], o.planner, static=False)
-            return Search(_with_others(c, found, atoms, tag, with_start_facts), planner=o.planner)
+            found = Missing(facts[0], o.planner, static=False, plans=(without_facts(o.plan or ()),))
+            found, more = _with_others(c, found, atoms, tag, with_start_facts)
+            return Search(found, planner=o.planner, futile=frozenset(proved | more))
         tried |= set(atoms)
-    return Search(planner=o.planner if o is not None else "")
+        proved |= set(atoms) if o.status == "unsolvable" else set()
+    return Search(planner=o.planner if o is not None else "", futile=frozenset(proved))
 
 
-def _with_others(c: Caller, found: Missing, atoms: tuple[Atom, ...], tag: str, build) -> Missing:
+def _with_others(
+    c: Caller, found: Missing, atoms: tuple[Atom, ...], tag: str, build
+) -> tuple[Missing, frozenset[Atom]]:
     """`found` with up to ALTERNATIVES more of `atoms` that, each added alone, give a plan
     (each one call without the facts found before: barman's `dispenses(dispenser1,
     ingredient2)`, then `dispenser2` and `dispenser3`, where the task alone cannot tell
     which dispenser it lacks), and the number of those left that a call proved to give
-    none. A call that ends with neither adds nothing and claims nothing."""
+    none (returned too, for the repair search to skip). A call that ends with neither adds
+    nothing and claims nothing."""
     others: list[Atom] = []
+    plans = list(found.plans)
     rest = [a for a in atoms if a != found.fact]
     while rest and len(others) < ALTERNATIVES and _time_left(c):
         o = _call(c, tuple(rest), tag + OTHER, build)
         if o.status == "unsolvable":
-            return replace(found, others=tuple(others), others_ruled_out=len(rest))
+            more = replace(found, others=tuple(others), others_ruled_out=len(rest))
+            return replace(more, plans=tuple(plans)), frozenset(rest)
         facts = added_facts(o.plan or ()) if o.status == "solved" else ()
         if len(facts) != 1:
             break
         others.append(facts[0])
+        plans.append(without_facts(o.plan or ()))
         rest.remove(facts[0])
-    return replace(found, others=tuple(others))
+    return replace(found, others=tuple(others), plans=tuple(plans)), frozenset()
 
 
 def _with_static(c: Caller, out: Run) -> Run:
@@ -174,7 +187,7 @@ def _with_static(c: Caller, out: Run) -> Run:
     c.progress("a missing static fact: which one, added, gives a plan")
     found = missing_fact(c, tuple(a for f in out.findings for a in f.unmet))
     notes = out.notes + ((found.note,) if found.note else ())
-    out = replace(out, ruled_out=found.ruled_out)
+    out = replace(out, ruled_out=found.ruled_out, futile=found.futile)
     if found.missing is not None and out.verdict == "unexplained":
         # the stages named no cause, but a validated plan shows one
         said = f"the stages ended without a cause ({out.reason}); a missing static fact is one"
@@ -309,13 +322,16 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     if one.status == "solved":
         (fact,) = added_facts(one.plan or ())
         alone = tuple(dict.fromkeys(a for a in named if a in proved))
-        missing = Missing(fact, one.planner, not_alone=alone)
-        return Search(_with_others(c, missing, *gave, with_fact_actions), planner=one.planner)
+        plan = without_facts(one.plan or ())
+        missing = Missing(fact, one.planner, not_alone=alone, plans=(plan,))
+        missing, more = _with_others(c, missing, *gave, with_fact_actions)
+        return Search(missing, planner=one.planner, futile=frozenset(proved | more))
     if one.status == "unsolvable":  # each call a proof, and together they tried them all
-        return Search(ruled_out=0 if found.cut else len(found.atoms), planner=one.planner)
+        ruled = 0 if found.cut else len(found.atoms)
+        return Search(ruled_out=ruled, planner=one.planner, futile=frozenset(proved))
     why = f" ({one.reason})" if one.reason else ""
     note = f"the search for a missing static fact ended {one.status}{why}: none is named"
-    return Search(note=note, planner=one.planner)
+    return Search(note=note, planner=one.planner, futile=frozenset(proved))
 
 
 def _call(c: Caller, atoms: tuple[Atom, ...], tag: str, build=with_fact_actions) -> Outcome:

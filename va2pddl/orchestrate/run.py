@@ -68,6 +68,9 @@ class Missing:
     not_alone: tuple[Atom, ...] = ()
     others: tuple[Atom, ...] = ()
     others_ruled_out: int = 0
+    # the normal steps of the validated plan of each of (fact, *others), in that order:
+    # the repair search replays them on the task with the fact added (repair/search.py)
+    plans: tuple[tuple[Step, ...], ...] = ()
 
     @property
     def kind(self) -> str:
@@ -111,6 +114,9 @@ class Run:
     # Beyond the paper: how many candidate static facts calls proved, each added alone, to
     # give no plan (facts.py; 0: no such proof), so the repair search skips them
     ruled_out: int = 0
+    # Beyond the paper: the facts that calls proved, each added alone, to give no plan
+    # (facts.py), whether or not they were all the candidates: the repair search skips them
+    futile: frozenset[Atom] = frozenset()
 
     @property
     def limited(self) -> bool:

@@ -39,7 +39,8 @@ only effect is a missing literal (the virtual action made a normal one; where a 
 action has blocked achievers, one that makes a blocking static atom comes first, before
 the facts as effects); a goal atom of the goal subset dropped. Where calls proved that no
 one static fact gives a plan (Run.ruled_out), no single static fact of a predicate that
-the proof covers is a candidate (missing_facts.covered).
+the proof covers is a candidate (missing_facts.covered); nor is a fact that a call proved,
+added alone, to give no plan (Run.futile).
 The rank: fewest elements changed; at equal size an action or effect before a fact, and
 an action whose step in the plan already binds the atom's arguments first; the initial
 facts of every lack at once are moved up to the third place (LACK_FACTS_AT).
@@ -157,10 +158,16 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     if len(task.problem.goal) > 1:  # dropping the only goal would leave nothing to reach
         rest += [(Change(REMOVE_GOAL, "goal", g),) for g in run.goal_subset or ()]
     rest = [c for c in dict.fromkeys(rest) if c not in main]
+    if run.futile:  # calls proved that each of these facts, added alone, gives no plan
+        main, rest = ([c for c in x if not _futile(c, run.futile)] for x in (main, rest))
     if run.ruled_out:  # calls proved that no one static fact gives a plan (facts.py)
         futile = covered(task)
         main, rest = ([c for c in x if not _one_fact_of(c, futile)] for x in (main, rest))
     return main, rest
+
+
+def _futile(c: Candidate, facts: frozenset) -> bool:
+    return len(c) == 1 and c[0].kind == ADD_FACT and c[0].literal in facts
 
 
 def _one_fact_of(c: Candidate, preds: frozenset[str]) -> bool:

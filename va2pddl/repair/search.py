@@ -2,7 +2,10 @@
 
 A candidate becomes a repair only when the stage-0 planner, on the task with the change
 made, returns a plan that UP's validator accepts (engines.solve validates every plan). A
-candidate that holds a repair already found is skipped, and a repair that a later one
+candidate whose fact the fact search found already (orchestrate/facts.py) is verified by
+replaying that search's validated plan on the task with the fact added, without a call
+of its own (a check is made where the replay fails). A candidate that holds a repair
+already found is skipped, and a repair that a later one
 holds a part of is dropped: each repair is minimal among those found. The fallback
 candidates are tried after the main ones, while fewer than `want` repairs are found (a
 repair among them ranks after the main ones), and two of the `max_calls` are kept for them
@@ -32,7 +35,7 @@ from ..defaults import (
 )
 from ..dsl.syntax import Atom, Not
 from ..engines import Outcome, Planner
-from ..engines.solve import kill_running, up_turn
+from ..engines.solve import kill_running, replays, up_turn
 from ..errors import Va2pddlError
 from ..model import Task
 from ..orchestrate import Call, Run, Solver
@@ -49,6 +52,8 @@ class Repair:
     plan_length: int
     plan_cost: int
     task: Task = field(compare=False, repr=False)  # the repaired task, for --repair-out
+    # its plan is the fact search's, replayed on the repaired task (no call of its own)
+    replayed: bool = False
 
     @property
     def size(self) -> int:
@@ -63,7 +68,8 @@ class Repair:
             if n == 0
             else f"then a plan of {n} step{'s' if n > 1 else ''} exists"
         )
-        return f"{what[0].upper()}{what[1:]}: {then}"
+        via = " (the fact search's plan)" if self.replayed else ""
+        return f"{what[0].upper()}{what[1:]}: {then}{via}"
 
     def to_dict(self) -> dict:
         first = self.changes[0].to_dict()
@@ -73,6 +79,7 @@ class Repair:
             "plan_length": self.plan_length,
             "plan_cost": self.plan_cost,
             "size": self.size,
+            "replayed": self.replayed,
             "changes": [c.to_dict() for c in self.changes],
         }
 
@@ -140,6 +147,7 @@ def search(
     spare = min(2, len(fallbacks), max(bounds.max_calls - 1, 0))
     skipped = 0  # main candidates passed over to leave the fallbacks their calls
     checks = _Checks(max(1, bounds.jobs if not planner.members else 1), progress)
+    known = _known_plans(run)
 
     def enough() -> bool:
         return len(found) >= bounds.want
@@ -179,6 +187,12 @@ def search(
             if covered(cand):
                 i += 1
                 continue
+            if cand in known and (repair := _replayed(task, goal, cand, known[cand])):
+                progress(f"  repair: {describe(cand)}")
+                progress("  -> solved: the fact search's plan, replayed")
+                found.append(repair)
+                i += 1
+                continue
             left = max(deadline - time.perf_counter(), 0.0)
             if made() >= bounds.max_calls or left <= 0:
                 if checks.running:  # a running check may yet end the search: wait for it
@@ -213,13 +227,15 @@ def search(
         checks.close(interrupted)
     if cut is None and skipped:
         cut = f"{skipped} main candidates untried, their calls kept for the fallbacks (--repairs)"
-    # the main candidates' repairs first; at equal rank, a goal fact put at the start last
+    # the main candidates' repairs first; at equal rank, a fact that the fact search found
+    # first (its calls were aimed at the cause), a goal fact put at the start last
     # (its plan is shorter for that alone), an effect given to an action that only
     # deletes first (schema.idle), then the cheaper plan
     found.sort(
         key=lambda r: (
             r.changes not in first,
             *rank(r.changes),
+            r.changes not in known,
             any(_states(goal, c) for c in r.changes),
             not any(c.kind == ADD_EFFECT and c.where in lazy for c in r.changes),
             r.plan_cost,
@@ -324,6 +340,32 @@ def _verify(
     if not o.plan and states:
         return None, call, line  # the goal holds at the start because of the change
     return Repair(cand, len(o.plan), fixed.plan_cost(o.plan), fixed), call, line
+
+
+def _known_plans(run: Run) -> dict[Candidate, tuple]:
+    """The fact search's validated plans (orchestrate/facts.py), each without its fact
+    step, by the candidate that adds its fact to the initial state."""
+    m = run.missing
+    if m is None or len(m.plans) != 1 + len(m.others):
+        return {}
+    facts = (m.fact, *m.others)
+    return {(Change(ADD_FACT, "init", x),): p for x, p in zip(facts, m.plans, strict=True)}
+
+
+def _replayed(task: Task, goal: set, cand: Candidate, steps: tuple) -> Repair | None:
+    """The repair that `steps` show, where UP's validator accepts them on the task with the
+    change made; None where it does not, or where the change alone makes the goal hold (a
+    check then decides, as for any candidate)."""
+    if not steps and any(_states(goal, c) for c in cand):
+        return None
+    try:
+        with up_turn():
+            fixed = apply(task, cand)
+            if not replays(to_up(fixed), steps):
+                return None
+    except (Va2pddlError, UPException):
+        return None
+    return Repair(cand, len(steps), fixed.plan_cost(steps), fixed, replayed=True)
 
 
 def _done(value) -> Future:
