@@ -182,6 +182,24 @@ def test_a_proof_that_no_one_fact_gives_a_plan_rules_every_candidate_out():
     assert len(c.calls) == 1
 
 
+def test_where_no_atom_is_named_initial_facts_come_before_the_broadest_static_tier():
+    # the near misses of `drive`, tied to nothing the cause names: the initial-fact
+    # search (before_broad) is made first, and where it finds a fact, no call is made
+    asked = []
+    c, _ = roads_caller([])
+    found = facts.missing_fact(c, (), lambda: asked.append("found") or True)
+    assert asked == ["found"] and c.calls == [] and found == facts.Search()
+    c, _ = roads_caller([NO])
+    found = facts.missing_fact(c, (), lambda: asked.append("none") or False)
+    assert asked == ["found", "none"] and found.ruled_out == 6
+    assert [x.goal for x in c.calls] == ["at(crate1,market) [one static fact added]"]
+    # an unmet static atom that the stages named: the static tiers keep their order
+    c, _ = roads_caller([NO, NO])
+    into_market = Atom("road", (Var("a"), Const("market")))
+    facts.missing_fact(c, (into_market,), lambda: asked.append("named") or True)
+    assert "named" not in asked and len(c.calls) == 2
+
+
 def test_the_facts_the_stages_named_are_tried_alone_first():
     c, fake = roads_caller([plan(*VIA_ROAD, optimal=False), NO])
     into_market = Atom("road", (Var("a"), Const("market")))
@@ -749,25 +767,58 @@ def test_an_action_for_other_objects_does_not_give_an_object_a_second_place(tmp_
     assert not second_value(task, atom("at(c1,p1)"))
 
 
-def test_candidates_left_out_take_no_place_under_the_bound(tmp_path):
-    """Eight of fifteen things are at a place and seven are nowhere: up to three places
-    each (peers.PER_PLACE) is 21 facts, cut at MAX_FACTS. The facts that `keep` leaves out
-    are left out before the cut, so the bound is filled with ones kept."""
-    from va2pddl.peers import MAX_FACTS, missing_facts
-
+def _many_things(tmp_path, goal: str):
+    """Fifteen things, t0 to t7 at p0 to p7 and seven nowhere, with `goal`."""
     things = [f"t{i}" for i in range(15)]
     places = [f"p{i}" for i in range(8)]
     at = " ".join(f"(at t{i} p{i})" for i in range(8))
     problem = f"""(define (problem many) (:domain moves)
   (:objects {" ".join(things)} - thing {" ".join(places)} - place)
   (:init {at} (road p0 p1))
-  (:goal (and (at t0 p1))))
+  (:goal (and {goal})))
 """
-    task = _pddl_task(tmp_path, MOVES_DOMAIN, problem)
+    return _pddl_task(tmp_path, MOVES_DOMAIN, problem), things
+
+
+def test_candidates_left_out_take_no_place_under_the_bound(tmp_path):
+    """Eight of fifteen things are at a place and seven are nowhere: up to three places
+    each (peers.PER_PLACE) is 21 facts, cut at MAX_FACTS. The facts that `keep` leaves out
+    are left out before the cut, so the bound is filled with ones kept."""
+    from va2pddl.peers import MAX_FACTS, missing_facts
+
+    task, things = _many_things(tmp_path, "(at t0 p1)")
     everything = missing_facts(task, things, {"at"})
     assert len(everything) == MAX_FACTS and everything[0].args[0].name == "t8"
     kept = missing_facts(task, things, {"at"}, keep=lambda a: a.args[0].name != "t8")
     assert len(kept) == MAX_FACTS and all(a.args[0].name != "t8" for a in kept)
+
+
+def test_a_place_that_no_fact_puts_anything_at_is_proposed_beside_the_peers_places(tmp_path):
+    """t2 is nowhere, and its peers are at p0 and p1; p2 and p3 hold nothing, but stand
+    where the places stand (roads both ways): they are of the places' kind (Peers.kin).
+    The fact that `keep` leaves out takes no place under the bound of three a place."""
+    from va2pddl.peers import missing_facts
+
+    problem = """(define (problem ring) (:domain moves)
+  (:objects t0 t1 t2 - thing p0 p1 p2 p3 - place)
+  (:init (at t0 p0) (at t1 p1) (road p0 p1) (road p1 p2) (road p2 p3) (road p3 p0))
+  (:goal (and (at t2 p0))))
+"""
+    task = _pddl_task(tmp_path, MOVES_DOMAIN, problem)
+    got = missing_facts(task, ["t2"], {"at"}, keep=lambda a: a != atom("at(t2,p0)"))
+    assert got == [atom("at(t2,p1)"), atom("at(t2,p2)"), atom("at(t2,p3)")]
+
+
+def test_the_initial_facts_tried_are_first_those_of_the_objects_the_cause_names(tmp_path):
+    """Fifteen things, seven of them nowhere: the bound (peers.MAX_FACTS) would cut t14's
+    facts, but the cause names t14, so they are offered first (a scripted planner)."""
+    task, _things = _many_things(tmp_path, "(held t14)")
+    fake = Scripted([NO, NO, NO])
+    c = orch.Caller(task, api.virtual(task), fake, PLANNERS["fd-greedy"])
+    facts.missing_start(c, [atom("held(t14)")])
+    offered = {str(f) for f in fake.seen[0].initial_values if str(f).startswith(MAY_PREFIX)}
+    assert f"{MAY_PREFIX}at(t14, p0)" in offered, offered
+    assert f"{MAY_PREFIX}at(t11, p0)" not in offered  # cut by the bound, after t14, t8 to t10
 
 
 LIFTS_DOMAIN = """(define (domain lifts)

@@ -195,7 +195,11 @@ def test_the_initial_facts_of_a_lack_keep_an_earlier_place():
     main, _ = tiers(run, task, vset)
     fact = (Change("add_fact", "init", _atom("at", "Ball3", "roomA")),)
     assert main.index(fact) == 1, main
-    assert [c[0].kind for c in main] == ["add_action", "add_fact", "add_effect", "add_effect"]
+    # at(Ball3, roomB) too, from Ball3's peers: roomB, where nothing is, is a room
+    # (peers.Peers.kin); it is a goal atom, so it comes after the lack's own fact
+    roomb = (Change("add_fact", "init", _atom("at", "Ball3", "roomB")),)
+    kinds = ["add_action", "add_fact", "add_fact", "add_effect", "add_effect"]
+    assert main.index(roomb) == 2 and [c[0].kind for c in main] == kinds
 
 
 def test_the_initial_facts_of_a_lack_are_tried_third_at_the_latest_and_once():

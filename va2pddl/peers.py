@@ -14,7 +14,8 @@ least two peers, and at least half of them, stand in a place the object does not
 other node is a `place`, every other truck is `at` somewhere), the object may have lost
 that fact; the search for a missing initial fact asks again with one peer
 (orchestrate/facts.missing_start). A proposed fact takes its other arguments from the
-peers' own facts in that place. Only the objects asked about are looked at, so the
+peers' own facts in that place, then from the predicate's other facts, then from the
+objects of those arguments' kind (Peers.kin). Only the objects asked about are looked at, so the
 candidates follow from the cause.
 """
 
@@ -67,6 +68,35 @@ class Peers:
             self._lacks[o] = out
         return self._lacks[o]
 
+    def completed(self, pred: str, i: int, o: str, mates: list[str]):
+        """`pred` with `o` in place i, each other place filled with the values that the
+        peers' facts there have (the most frequent first), then those that the other
+        facts of `pred` have there, then the objects of their kind (`kin`): nomystery's
+        package p2 without `at(p2, l3)`, where no package is at l3 and no truck either."""
+        seen = self.facts[(pred, i)]
+        values = []
+        for j in range(len(seen[0].args)):
+            if j == i:
+                values.append([o])
+                continue
+            counts = Counter(f.args[j].name for f in seen if f.args[i].name in mates)
+            there = [v for v, _n in counts.most_common()]
+            there += [v for v in dict.fromkeys(f.args[j].name for f in seen) if v not in there]
+            values.append(there + [v for v in self.kin(there) if v not in there])
+        for args in product(*values):
+            yield Atom(pred, tuple(Const(a) for a in args))
+
+    def kin(self, values: list[str]) -> list[str]:
+        """The objects that stand in no place where none of `values` stands (their
+        signature is within one of theirs), in the task's order: the locations that no
+        initial fact puts anything at are of the locations' kind."""
+        sigs = [self.sig.get(v, set()) for v in values]
+        return [
+            x
+            for x in self.task.objects
+            if (mine := self.sig.get(x)) and any(mine <= s for s in sigs)
+        ]
+
 
 def missing_facts(
     task: Task,
@@ -86,10 +116,12 @@ def missing_facts(
         for (pred, i), mates in peers.lacks(o):
             if preds is not None and pred not in preds:
                 continue
-            seen = peers.facts[(pred, i)]
-            for atom in islice(_completed(pred, i, o, seen, mates), PER_PLACE):
-                if atom not in have and atom not in out and (keep is None or keep(atom)):
-                    out.append(atom)
+            fresh = (
+                a
+                for a in peers.completed(pred, i, o, mates)
+                if a not in have and a not in out and (keep is None or keep(a))
+            )
+            out += list(islice(fresh, PER_PLACE))
         if len(out) >= MAX_FACTS:
             break
     return out[:MAX_FACTS]
@@ -185,22 +217,6 @@ def odd(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:
             (a.pred, i) in {role for role, _m in peers.lacks(t.name)} for i, t in enumerate(a.args)
         )
     )
-
-
-def _completed(pred: str, i: int, o: str, seen: list[Atom], peers: list[str]):
-    """`pred` with `o` in place i, the other places filled as the peers' facts fill them
-    (the most frequent values first)."""
-    mine = [f for f in seen if f.args[i].name in peers]
-    arity = len(seen[0].args)
-    values = []
-    for j in range(arity):
-        if j == i:
-            values.append([o])
-        else:
-            counts = Counter(f.args[j].name for f in mine)
-            values.append([v for v, _n in counts.most_common()])
-    for args in product(*values):
-        yield Atom(pred, tuple(Const(a) for a in args))
 
 
 def mirrored(task: Task, atoms: tuple[Atom, ...]) -> tuple[Atom, ...]:

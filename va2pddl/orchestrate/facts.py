@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from ..defaults import FACTS_SECONDS
-from ..dsl.syntax import Atom, Not, atom_of, atoms_of
+from ..dsl.syntax import Atom, Const, Not, atom_of, atoms_of
 from ..engines import Outcome
 from ..left_out import left_out
 from ..missing_facts import (
@@ -71,22 +71,32 @@ def with_missing(c: Caller, out: Run) -> Run:
     the paper, once stage 0 proved no plan, and not on a large task (SHARE_ATOMS). First a
     static fact (_with_static), after any verdict but a lack of action that no static fact
     blocks and no action schema's effect could fill (_some_schema_makes); where none is
-    found, an initial fact of a dynamic predicate (missing_start). Where stage 3 found the
-    achievers of a subgoal blocked and the calls prove that no one candidate fact gives a
-    plan, the verdict becomes a lack of action (blocked_lack)."""
+    found, an initial fact of a dynamic predicate (missing_start). Where the stages named
+    no static atom, the initial facts come before the broadest tier of static facts (any
+    near miss, tied to nothing the cause names: missing_fact's `before_broad`). Where
+    stage 3 found the achievers of a subgoal blocked and the calls prove that no one
+    candidate fact gives a plan, the verdict becomes a lack of action (blocked_lack)."""
     if c.large:
         return out  # its translation alone takes longer than the calls' bound
     unfillable = (
         out.verdict == "lack_of_action" and not out.findings and not _some_schema_makes(c, out)
     )  # no action has the effect: a static fact would not give it one
+    lits = _cause_literals(c, out)
+    start: list[Search] = []  # the search for an initial fact, once made
+
+    def initial() -> bool:
+        start.append(missing_start(c, lits))
+        return start[-1].missing is not None
+
     if not unfillable:
-        out = _with_static(c, out)
-    if out.missing is not None or not _time_left(c):
+        out = _with_static(c, out, initial)
+    if out.missing is None and not start and _time_left(c):
+        initial()
+    if start and start[-1].futile:
+        out = replace(out, futile=out.futile | start[-1].futile)
+    if out.missing is not None or not start or start[-1].missing is None:
         return out
-    found = missing_start(c, _cause_literals(c, out))
-    if found.futile:
-        out = replace(out, futile=out.futile | found.futile)
-    return replace(out, missing=found.missing) if found.missing is not None else out
+    return replace(out, missing=start[-1].missing)
 
 
 def _cause_literals(c: Caller, out: Run) -> list[Atom | Not]:
@@ -106,7 +116,8 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     one. First, where a true literal of `lits` (the cause's) is of a predicate that no
     initial fact has, the facts that the atoms added beside it ground (left_out.py:
     visitall's robot nowhere, and `visited(loc-x1-y1)` gives `at-robot(loc-x1-y1)`).
-    Then the facts that objects' peers have at the start and they lack (peers.py: an
+    Then the facts that objects' peers have at the start and they lack, those of the
+    objects that `lits` name first (peers.py: an
     airport segment neither occupied nor not_occupied, where every other segment is one
     of them); where that call ends without a plan, one more with the facts that a single
     peer has too (barman's left hand neither empty nor holding, where the right one is
@@ -126,8 +137,13 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     def left() -> tuple[Atom, ...]:
         return tuple(a for a in left_out(c.task, list(lits)) if a.pred in dynamic and keep(a))
 
+    # the objects that the cause names first, so that the bound on the facts proposed
+    # (peers.MAX_FACTS) cuts the others
+    named = [t.name for x in lits for t in atom_of(x).args if isinstance(t, Const)]
+    objects = list(dict.fromkeys([*named, *c.task.objects]))
+
     def peers_have(least: int) -> Callable[[], tuple[Atom, ...]]:
-        return lambda: tuple(missing_facts(c.task, list(c.task.objects), dynamic, least, keep))
+        return lambda: tuple(missing_facts(c.task, objects, dynamic, least, keep))
 
     tried: set[Atom] = set()
     proved: set[Atom] = set()  # each, added alone, gives no plan
@@ -180,12 +196,13 @@ def _with_others(
     return replace(found, others=tuple(others), plans=tuple(plans)), frozenset()
 
 
-def _with_static(c: Caller, out: Run) -> Run:
-    """with_missing's search for a static fact."""
+def _with_static(c: Caller, out: Run, before_broad: Callable[[], bool] | None = None) -> Run:
+    """with_missing's search for a static fact (`before_broad`: see missing_fact)."""
     if not _time_left(c):
         return out
     c.progress("a missing static fact: which one, added, gives a plan")
-    found = missing_fact(c, tuple(a for f in out.findings for a in f.unmet))
+    named = tuple(a for f in out.findings for a in f.unmet)
+    found = missing_fact(c, named, before_broad)
     notes = out.notes + ((found.note,) if found.note else ())
     out = replace(out, ruled_out=found.ruled_out, futile=found.futile)
     if found.missing is not None and out.verdict == "unexplained":
@@ -258,7 +275,9 @@ def blocked_lack(c: Caller, out: Run, found: Search) -> Run:
     return replace(out, verdict="lack_of_action", no_action=lits, notes=out.notes + (said,))
 
 
-def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
+def missing_fact(
+    c: Caller, named: tuple[Atom, ...] = (), before_broad: Callable[[], bool] | None = None
+) -> Search:
     """The static fact that gives the task a plan, if a call found one (see Search). The
     candidates that match an unmet static atom the stages `named` are tried first: where
     one of them does it, it is the one reported (the paper's Case 3 names isCard(key14),
@@ -272,7 +291,10 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     Then the twins among all, then the twins that the facts lack and the near misses do
     not hold, then those that peers have (grid's `place(node0-2)`, where every other node
     is a place, before a lock of another shape); the others only where those are proved
-    not to."""
+    not to. Where no atom is `named`, `before_broad` (the search for an initial fact) is
+    made before those others, and where it finds a fact, the search ends with none: the
+    others are tied to nothing the cause names (sokoban without `clear(pos-4-3)` was told
+    a move that skips a cell, found among 298)."""
     found = near_misses(c.task)
     # the twins that the facts lack, near misses or not: where a bound cut the near misses
     # (sokoban's move-dir relates all of move's parameters), the removed one may be here
@@ -310,6 +332,8 @@ def missing_fact(c: Caller, named: tuple[Atom, ...] = ()) -> Search:
     for atoms, tag, nested in tiers:
         if not atoms or set(atoms) <= tried:
             continue
+        if tag == ONE and not named and before_broad is not None and before_broad():
+            return Search(planner=one.planner if one else "", futile=frozenset(proved))
         o = _call(c, atoms, tag)
         tried |= set(atoms)
         proved |= set(atoms) if o.status == "unsolvable" else set()
