@@ -927,6 +927,8 @@ def test_a_call_proves_that_no_other_candidate_gives_a_plan(tmp_path):
     assert m is not None and str(m.fact) == "at(box3,p1)" and not m.static, e.text
     assert m.others == () and m.others_ruled_out == 1, e.text
     assert "the other candidate, added alone, gives no plan (a call proved it)" in e.text
+    said = "The other candidate, added alone, gives no plan (a call proved it)."
+    assert said in as_markdown(e) and f"<p>{said}</p>" in as_html(e)
 
 
 WALK_DOMAIN = """(define (domain walk)

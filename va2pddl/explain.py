@@ -358,15 +358,23 @@ def _missing(m: Missing | None) -> list[str]:
             "tell which one it lacks"
         )
     if m.others_ruled_out:
-        n = m.others_ruled_out
-        said = "the other candidate" if n == 1 else f"no one of the {n} other candidates"
-        verb = "gives no plan" if n == 1 else "gives a plan"
-        out.append(f"  {said}, added alone, {verb} (a call proved it)")
+        out.append(f"  {ruled_out(m)}")
     if m.not_alone:
         unmet = ", ".join(map(spaced, m.not_alone))
         said = "atom {}, added alone," if len(m.not_alone) == 1 else "atoms {}: each, added alone,"
         out.append(f"  the unmet static {said.format(unmet)} gives no plan (a call proved it)")
     return out
+
+
+def ruled_out(m: Missing) -> str:
+    """`no one of the 34 other candidates, added alone, gives a plan (a call proved it)`
+    (empty where no call proved it)."""
+    n = m.others_ruled_out
+    if not n:
+        return ""
+    said = "the other candidate" if n == 1 else f"no one of the {n} other candidates"
+    verb = "gives no plan" if n == 1 else "gives a plan"
+    return f"{said}, added alone, {verb} (a call proved it)"
 
 
 def _full_lacks(plan, vset: VirtualSet, task: Task) -> list[tuple[Lifted, int]]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from html import escape
 
-from ..explain import Explanation
+from ..explain import Explanation, ruled_out
 from ..model import NORMAL
 from ..repair.changes import describe
 from .graph import needs_svg
@@ -70,6 +70,9 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         if e.missing.others:
             also = " or ".join(f"<code>{escape(str(a))}</code>" for a in e.missing.others)
             body += [f"<p>So does adding {also}, each alone: the task does not tell which.</p>"]
+        if e.missing.others_ruled_out:
+            said = escape(ruled_out(e.missing))
+            body += [f"<p>{said[0].upper()}{said[1:]}.</p>"]
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes)), str(r.plan_length), str(r.plan_cost)]

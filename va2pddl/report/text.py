@@ -6,7 +6,7 @@ import json
 
 from rich.markup import escape
 
-from ..explain import Explanation, PlanStep
+from ..explain import Explanation, PlanStep, ruled_out
 from ..model import NORMAL
 from ..orchestrate.calls import RELAXATION
 from ..repair.changes import describe
@@ -89,6 +89,9 @@ def as_markdown(e: Explanation) -> str:
         if e.missing.others:
             also = " or ".join(f"`{a}`" for a in e.missing.others)
             out += ["", f"So does adding {also}, each alone: the task does not tell which."]
+        if e.missing.others_ruled_out:
+            said = ruled_out(e.missing)
+            out += ["", f"{said[0].upper()}{said[1:]}."]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
