@@ -417,7 +417,7 @@ def explain_cmd(
     output: ReportOutOpt = None,
 ) -> None:
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
-    which changes, each checked by a planner, would make a plan exist."""
+    which changes, each with a validated plan, would make a plan exist."""
     began = time.perf_counter()  # --timeout counts from here: reading the files is in it
     from . import api
     from .progress import Progress

@@ -240,7 +240,7 @@ def _repairs(r: Repairs) -> list[str]:
         lines = [f"no repair found: {r.tried} of {r.candidates} candidates tried"]
         lines[0] += ", none gave a plan" if r.tried else ""
     else:
-        lines = ["repairs (each checked by a planner):"]
+        lines = ["repairs (each with a validated plan):"]
         lines += [f"  {i}. {x.sentence()}" for i, x in enumerate(r.found[:3], 1)]
     open_calls = sum(c.status not in ("solved", "unsolvable") for c in r.calls)
     if open_calls:

@@ -222,8 +222,9 @@ def added_facts(steps) -> tuple[Atom, ...]:
 
 def without_facts(steps) -> tuple:
     """The plan's steps but its fact steps (`va_fact_p(args)`): a plan of the task with
-    those facts in its initial state, where each fact step adds a fact that no action
-    deletes (the repair search replays it, repair/search.py)."""
+    those facts in its initial state, where each fact step adds a static fact (no action
+    deletes it) or comes before the first normal step (with_start_facts); the repair
+    search replays it on that task, and UP's validator decides (repair/search.py)."""
     return tuple(s for s in steps if not s.action.startswith(FACT_PREFIX))
 
 

@@ -34,6 +34,8 @@ Role = tuple[str, int]
 #: the facts proposed at most for one object and place, and in all
 PER_PLACE = 3
 MAX_FACTS = 12
+#: the facts looked at for one object and place, kept or not
+SCAN = 200
 #: a relation whose facts lack more twins than this is not read as one of twins
 MAX_TWINS = 20
 
@@ -52,6 +54,7 @@ class Peers:
                 self.sig.setdefault(t.name, set()).add((f.pred, i))
                 self.facts.setdefault((f.pred, i), []).append(f)
         self._lacks: dict[str, list[tuple[Role, list[str]]]] = {}
+        self._kin: dict[tuple[str, ...], list[str]] = {}
 
     def lacks(self, o: str) -> list[tuple[Role, list[str]]]:
         """The places that o's peers stand in and o does not, the most common first, each
@@ -90,12 +93,13 @@ class Peers:
         """The objects that stand in no place where none of `values` stands (their
         signature is within one of theirs), in the task's order: the locations that no
         initial fact puts anything at are of the locations' kind."""
-        sigs = [self.sig.get(v, set()) for v in values]
-        return [
-            x
-            for x in self.task.objects
-            if (mine := self.sig.get(x)) and any(mine <= s for s in sigs)
-        ]
+        key = tuple(values)
+        if key not in self._kin:
+            sigs = [self.sig.get(v, set()) for v in values]
+            self._kin[key] = [
+                x for x in self.task.objects if (s := self.sig.get(x)) and any(s <= t for t in sigs)
+            ]
+        return self._kin[key]
 
 
 def missing_facts(
@@ -118,7 +122,7 @@ def missing_facts(
                 continue
             fresh = (
                 a
-                for a in peers.completed(pred, i, o, mates)
+                for a in islice(peers.completed(pred, i, o, mates), SCAN)
                 if a not in have and a not in out and (keep is None or keep(a))
             )
             out += list(islice(fresh, PER_PLACE))

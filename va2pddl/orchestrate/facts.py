@@ -88,8 +88,8 @@ def with_missing(c: Caller, out: Run) -> Run:
         start.append(missing_start(c, lits))
         return start[-1].missing is not None
 
-    if not unfillable:
-        out = _with_static(c, out, initial)
+    if not unfillable:  # an unexplained run becomes static_unmet with a static fact only
+        out = _with_static(c, out, initial if out.verdict != "unexplained" else None)
     if out.missing is None and not start and _time_left(c):
         initial()
     if start and start[-1].futile:

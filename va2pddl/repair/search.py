@@ -68,8 +68,12 @@ class Repair:
             if n == 0
             else f"then a plan of {n} step{'s' if n > 1 else ''} exists"
         )
-        via = " (the fact search's plan)" if self.replayed else ""
-        return f"{what[0].upper()}{what[1:]}: {then}{via}"
+        return f"{what[0].upper()}{what[1:]}: {then}{self.via}"
+
+    @property
+    def via(self) -> str:
+        """How it was verified, where no check of its own was made."""
+        return " (the fact search's plan)" if self.replayed else ""
 
     def to_dict(self) -> dict:
         first = self.changes[0].to_dict()
@@ -186,6 +190,9 @@ def search(
                 break
             if covered(cand):
                 i += 1
+                continue
+            if cand in known and checks.running:
+                settle()  # as one at a time: the running check's answer comes first
                 continue
             if cand in known and (repair := _replayed(task, goal, cand, known[cand])):
                 progress(f"  repair: {describe(cand)}")

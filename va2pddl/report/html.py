@@ -75,11 +75,11 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
             body += [f"<p>{said[0].upper()}{said[1:]}.</p>"]
     if e.repairs:
         rows = [
-            [str(i), escape(describe(r.changes)), str(r.plan_length), str(r.plan_cost)]
+            [str(i), escape(describe(r.changes) + r.via), str(r.plan_length), str(r.plan_cost)]
             for i, r in enumerate(e.repairs, 1)
         ]
         body += [
-            "<h2>Repairs, each checked by a planner</h2>",
+            "<h2>Repairs, each with a validated plan</h2>",
             _table(["#", "change", "plan steps", "plan cost"], rows),
         ]
     calls = [

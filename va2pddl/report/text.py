@@ -96,7 +96,7 @@ def as_markdown(e: Explanation) -> str:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
         out += [
-            f"| {i} | {describe(r.changes)} | {r.plan_length} | {r.plan_cost} |"
+            f"| {i} | {describe(r.changes)}{r.via} | {r.plan_length} | {r.plan_cost} |"
             for i, r in enumerate(e.repairs, 1)
         ]
     for i, alt in enumerate(e.alternatives, 2):
