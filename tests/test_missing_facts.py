@@ -898,6 +898,18 @@ def test_other_facts_that_give_a_plan_are_named_beside_the_one_found(tmp_path):
     report = e.to_dict()
     found = {atom for _p, _pos, atom in score.causes(report)}
     assert taps <= found  # the bench scores each of them as a cause
+    # each fact's own plan, without its fact step, replays on the task with that fact
+    # alone added (what the repair search relies on), and not on the task without it
+    from va2pddl.engines.solve import replays
+    from va2pddl.pddl.build import to_up
+    from va2pddl.repair import Change, apply
+
+    task = _pddl_task(tmp_path, TAPS_DOMAIN, TAPS_PROBLEM)
+    steps = [s for p in m.plans for s in p]
+    assert len(m.plans) == 3 and not any(s.action.startswith(FACT_PREFIX) for s in steps)
+    for x, p in zip((m.fact, *m.others), m.plans, strict=True):
+        assert replays(to_up(apply(task, (Change("add_fact", "init", x),))), p), (x, p)
+    assert not replays(to_up(task), m.plans[0])
 
 
 #: MOVES_DOMAIN without `drop`, and `go` for heavy things only
