@@ -12,7 +12,10 @@ names no one fact and is counted apart, as `open`, and so is a call that ends wi
 plan or a proof. The figures are given per cause literal and, under `told`, per cause as
 the report tells it: the members of a lifted cause (`no action makes in(?p, t0) true, for
 ?p = p2, p1, p0`: va2pddl/lift.py) are one cause, real when fixing them all, and nothing
-else, lets the task be planned. Writes OUT/precision.json and prints the figures per flaw type.
+else, lets the task be planned, and a ring atom or a semi step's atom that the report says
+is no fix alone (`no_plan_alone`: bench.score.no_fix) is no cause told; `told_with_no_fix`
+counts them as before, and `no_fix` gives their own verdicts. Writes OUT/precision.json and
+prints the figures per flaw type.
 """
 
 from __future__ import annotations
@@ -93,11 +96,13 @@ def real_group(task: Task, members: tuple[str, ...], timeout: float) -> str:
     return {"solved": "real", "unsolvable": "not real"}.get(status, "open")
 
 
-def told(verdicts: dict[str, str], lifted: dict[str, str], groups) -> list[str]:
+def told(verdicts: dict[str, str], lifted: dict[str, str], groups, no_fix=()) -> list[str]:
     """The verdicts per cause as the report tells them: one a lifted cause, one each
-    other cause checked."""
+    other cause checked, none for a ring atom or semi step's atom that the report says is
+    no fix alone (bench.score.no_fix)."""
     grouped = {c for g in groups for c in g}
-    return list(lifted.values()) + [v for c, v in verdicts.items() if c not in grouped]
+    left = grouped | set(no_fix)
+    return list(lifted.values()) + [v for c, v in verdicts.items() if c not in left]
 
 
 def _fixable(task: Task, causes: list[str]) -> dict:
@@ -165,7 +170,10 @@ def main() -> int:
             "config": row["config"],
             "causes": verdicts,
             "lifted": lifted,
-            "told": told(verdicts, lifted, row.get("groups") or ()),
+            "told": told(verdicts, lifted, row.get("groups") or (), row.get("no_fix") or ()),
+            # as told before the reports said which ring atoms are no fix alone
+            "told_with_no_fix": told(verdicts, lifted, row.get("groups") or ()),
+            "no_fix": {c: verdicts[c] for c in row.get("no_fix") or () if c in verdicts},
         }
         print(row["task"], verdicts, lifted, flush=True)
     summary = _summary(checked.values())
@@ -204,6 +212,10 @@ def _summary(runs) -> dict:
     out["all"] = _figures([x for v in runs for x in v["causes"].values()])
     # per cause as the report tells it: a lifted cause (lift.py) counts once
     out["told"] = _figures([x for v in runs for x in v.get("told", v["causes"].values())])
+    out["told_with_no_fix"] = _figures(
+        [x for v in runs for x in v.get("told_with_no_fix", v.get("told", ()))]
+    )
+    out["no_fix"] = _figures([x for v in runs for x in v.get("no_fix", {}).values()])
     out["told_by_flaw"] = {
         f: _figures([x for v in runs if v["flaw"] == f for x in v.get("told", ())]) for f in flaws
     }

@@ -124,6 +124,7 @@ def test_explain_json_has_exactly_the_documented_keys(runner):
         "static_unmet",
         "static_findings",
         "missing_fact",
+        "no_plan_alone",
         "unknown_achievers",
         "needed_for",
         "goal_subset",

@@ -14,9 +14,11 @@ from pathlib import Path
 import pytest
 
 from va2pddl import api
+from va2pddl.bench.score import causes, no_fix
 from va2pddl.cli import app
 from va2pddl.dsl.syntax import Add, Atom, Const, Del, Not, Var
 from va2pddl.engines import PLANNERS, Outcome, Step
+from va2pddl.explain import explanation
 from va2pddl.ground_kinds import ground_kinds as split_kinds
 from va2pddl.left_out import left_out
 from va2pddl.orchestrate import Run
@@ -24,6 +26,8 @@ from va2pddl.orchestrate.run import Missing
 from va2pddl.repair import Bounds, Change, apply, candidates, search, tiers
 from va2pddl.repair.changes import describe
 from va2pddl.repair.schema import effects, partnered, unbalanced
+from va2pddl.report.html import as_html
+from va2pddl.report.text import as_markdown
 from va2pddl.static_check import Finding
 
 from .conftest import TEMPLATES, load, template
@@ -1105,3 +1109,100 @@ def test_freecell_without_a_home_cards_value_is_repaired_by_that_value(tmp_path)
         "value(diamond0,N0)",
         True,
     ), e.text
+
+
+class Answers(Script):
+    """Script's answers, but `timeout` for the candidates whose initial state holds one of
+    `late`."""
+
+    def __init__(self, good, late=()):
+        super().__init__(good)
+        self.late = set(late)
+
+    def __call__(self, problem, planner, timeout):
+        init = {str(k) for k, v in problem.initial_values.items() if v.is_true()}
+        if init & self.late:
+            self.calls += 1
+            return Outcome("timeout", planner.name)
+        return super().__call__(problem, planner, timeout)
+
+
+def test_a_ring_atom_that_a_check_proved_to_give_no_plan_alone_is_said_no_fix():
+    # the ring carry(Ball1, left) <-> carry(Ball1, right): only the left one gives a plan
+    task = api.load(*NO_BALL)
+    vset, run = _vset(task), _layout_run(task)
+    run = replace(run, goal_list=(*run.goal_list, *run.ring))  # as the stages give it
+    left, right = _atom("carry", "Ball1", "left"), _atom("carry", "Ball1", "right")
+    r = search(run, task, vset, Script({"carry(Ball1, left)"}), PLANNERS["fast-downward"])
+    assert right in r.no_plan and left not in r.no_plan  # and other facts tried
+    e = explanation(run, task, vset, r)
+    assert e.no_fix == (right,)
+    said = "not a fix alone: adding carry(Ball1, right) to the initial state gives no plan"
+    assert said in e.text
+    report = e.to_dict()
+    assert report["no_plan_alone"] == ["carry(Ball1,right)"]
+    assert report["alternatives"][0]["no_plan_alone"] == ["carry(Ball1,right)"]
+    # the ring atom still names the flaw's predicate; the precision figures leave it out
+    assert [c[2] for c in causes(report)] == ["carry(ball1,left)", "carry(ball1,right)"]
+    assert no_fix(report) == ["carry(ball1,right)"]
+    assert "Not a fix alone: adding carry(Ball1, right)" in as_markdown(e)
+    assert "Not a fix alone: adding carry(Ball1, right)" in as_html(e)
+
+
+def test_a_check_that_ran_out_proves_no_fix():
+    task = api.load(*NO_BALL)
+    vset, run = _vset(task), _layout_run(task)
+    solver = Answers({"carry(Ball1, left)"}, late={"carry(Ball1, right)"})
+    r = search(run, task, vset, solver, PLANNERS["fast-downward"])
+    right = _atom("carry", "Ball1", "right")
+    assert solver.calls >= 2 and right not in r.no_plan
+    e = explanation(run, task, vset, r)
+    assert e.no_fix == () and "not a fix alone" not in e.text
+    assert len(causes(e.to_dict())) == 2 and no_fix(e.to_dict()) == []
+
+
+def test_a_ring_atom_the_fact_search_proved_futile_is_said_no_fix():
+    task = api.load(*NO_BALL)
+    vset, run = _vset(task), _layout_run(task)
+    right = _atom("carry", "Ball1", "right")
+    e = explanation(replace(run, futile=frozenset({right})), task, vset)
+    assert e.no_fix == (right,) and e.to_dict()["no_plan_alone"] == ["carry(Ball1,right)"]
+    # a fact proved futile that is no part of the ring is not said
+    other = _atom("carry", "Ball2", "right")
+    assert explanation(replace(run, futile=frozenset({other})), task, vset).no_fix == ()
+
+
+def test_only_semi_steps_and_ring_atoms_that_give_no_plan_alone_are_no_fix():
+    step = {"action": "v", "args": [], "atom": "at(t1,s1)", "positive": True}
+    report = {
+        "virtual_steps": [{**step, "kind": "semi"}, {**step, "atom": "in(p1,t1)", "kind": "full"}],
+        "ring": ["at(t1,s1)", "at(t1,s2)"],
+        "no_plan_alone": ["at(t1,s1)", "in(p1,t1)"],
+    }
+    # a full step's literal stays a cause told: no action makes it, though no fix alone
+    assert no_fix(report) == ["at(t1,s1)"]
+    assert [c[2] for c in causes(report)] == ["at(t1,s1)", "in(p1,t1)", "at(t1,s2)"]
+
+
+TRANSPORT = FREECELL.parent / "transport-opt08-strips" / "p21"
+
+
+@pytest.mark.skipif(not TRANSPORT.is_dir(), reason="needs ../shared/benchmarks")
+def test_transport_without_a_packages_place_says_which_ring_atom_is_no_fix(tmp_path):
+    """A competition transport task without `(at package-1 city-3-loc-1)`, with the real
+    planners: package-1 is nowhere, and stage 2 ends in a ring at(package-1, ...) <->
+    in(package-1, truck-2). Putting the package in the truck alone gives no plan: truck-2
+    stays at its top level, capacity-4, and a drop needs a level above it. A call of the
+    fact search proved it."""
+    text = (TRANSPORT / "problem.pddl").read_text()
+    (tmp_path / "problem.pddl").write_text(text.replace("(at package-1 city-3-loc-1)", ""))
+    task = api.load(TRANSPORT / "domain.pddl", tmp_path / "problem.pddl")
+    e = api.explain(task)
+    assert e.ring is not None and "not a fix alone: adding in(package-1, truck-2)" in e.text
+    report = e.to_dict()
+    assert report["no_plan_alone"] == ["in(package-1,truck-2)"]
+    assert no_fix(report) == ["in(package-1,truck-2)"]
+    # what the line rests on: that fact added alone, the stage-0 prover proves no plan
+    fact = Atom("in", (Const("package-1"), Const("truck-2")))
+    fixed = apply(task, (Change("add_fact", "init", fact),))
+    assert api.plan(fixed, "lama+blind", 120).outcome.status == "unsolvable"

@@ -38,6 +38,7 @@ CAUSE_KEYS = (
     "static_unmet",
     "static_findings",
     "missing_fact",
+    "no_plan_alone",
     "repairs",
     "text",
 )
@@ -88,6 +89,9 @@ class Explanation:
     # the literals no action makes so (full steps, then no_action), grouped (lift.py)
     lacks: tuple[Lifted, ...] = ()
     findings: tuple[Finding, ...] = ()  # stage 3: each blocked achiever (static_check.py)
+    # ring atoms and semi steps' atoms that a call proved, each added alone to the initial
+    # state, to give no plan: parts of the layout problem, not a fix of it (_no_fix)
+    no_fix: tuple[Atom, ...] = ()
 
     @property
     def repairs(self) -> tuple[Repair, ...]:
@@ -154,6 +158,7 @@ class Explanation:
                 "others": [str(a) for a in self.missing.others],
                 "others_ruled_out": self.missing.others_ruled_out,
             },
+            "no_plan_alone": [str(a) for a in self.no_fix],
             "repairs": [r.to_dict() for r in self.repairs],
             "repair_search": None
             if not self.repair_search.searched
@@ -188,6 +193,9 @@ def explanation(
     full = _full_lacks(plan or (), vset, task)
     lacks = tuple(g for g, _ in full) + tuple(lifted(list(run.no_action), task.domain))
     lines = _text(run, plan or (), vset, task)
+    no_fix = _no_fix(run, plan or (), vset, repairs)
+    if no_fix:
+        lines.append(f"not a fix alone: {not_a_fix(no_fix)}")
     lines += _repairs(repairs)
     lines.append(trust(run))
     return Explanation(
@@ -214,7 +222,27 @@ def explanation(
         missing=run.missing,
         lacks=lacks,
         findings=run.findings,
+        no_fix=no_fix,
     )
+
+
+def _no_fix(run: Run, plan, vset: VirtualSet, repairs: Repairs) -> tuple[Atom, ...]:
+    """The atoms of the ring and of the semi steps that a call proved, each added alone to
+    the initial state, to give no plan: a call of the fact search (Run.futile) or a repair
+    check (Repairs.no_plan). The layout problem needs them, but adding one of them is no
+    way out of it."""
+    proved = run.futile | repairs.no_plan
+    parts = [lit for g in run.ring or () for lit in g]
+    parts += [ground_effect(vset.by_name[s.action], s.args) for s in plan if s.kind == SEMI]
+    return tuple(dict.fromkeys(a for a in parts if isinstance(a, Atom) and a in proved))
+
+
+def not_a_fix(atoms: tuple[Atom, ...]) -> str:
+    """`adding in(p1, t2) to the initial state gives no plan (a call proved it)`."""
+    if len(atoms) == 1:
+        return f"adding {spaced(atoms[0])} to the initial state gives no plan (a call proved it)"
+    each = " or ".join(map(spaced, atoms))
+    return f"adding {each}, each alone, to the initial state gives no plan (calls proved it)"
 
 
 def _finding(f: Finding) -> dict:

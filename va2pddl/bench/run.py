@@ -57,6 +57,7 @@ class Row:
     repair_note: str = ""  # where none was verified: why (no candidate; tried; the bound)
     text: str = ""  # the report as `explain` prints it: in OUT/reports/, not in the tables
     groups: tuple[tuple[str, ...], ...] = ()  # causes told as one lifted cause (score.groups)
+    no_fix: tuple[str, ...] = ()  # causes the report says are no fix alone (score.no_fix)
 
 
 #: statuses that are an answer, and those of them that explain a failure
@@ -146,6 +147,7 @@ def run_one(folder: Path, task: BenchTask, config: str, timeout: float, live: se
         _repair_note(result),
         result.get("text") or result.get("reason", ""),
         tuple(tuple(g) for g in result.get("groups", ())),
+        tuple(result.get("no_fix", ())),
     )
 
 

@@ -53,6 +53,22 @@ def causes(report: dict) -> list[Cause]:
     return list(dict.fromkeys(out))
 
 
+def no_fix(report: dict) -> list[str]:
+    """The ring atoms and semi steps' atoms among the causes that the report says, each
+    added alone to the initial state, give no plan (`no_plan_alone`: a part of the layout
+    problem, not a way out of it), written as the bench's rows write causes. They still
+    name the flaw (issue 10 counts a ring atom); the precision figures leave them out of
+    the causes told (benchmarks/precision.py)."""
+    said = {c for text in report.get("no_plan_alone", ()) for c in literals(text)}
+    parts = [c for text in report.get("ring") or () for c in literals(text)]
+    for step in report.get("virtual_steps", ()):
+        if step.get("atom") and step.get("kind") == "semi":
+            ((pred, _, atom),) = literals(step["atom"])
+            parts.append((pred, bool(step["positive"]), atom))
+    kept = dict.fromkeys(c for c in parts if c in said)
+    return [atom if positive else f"not {atom}" for _p, positive, atom in kept]
+
+
 def groups(report: dict) -> list[tuple[str, ...]]:
     """The causes that the report tells as one lifted cause (`no action makes in(?p, t0)
     true, for ?p = p2, p1, p0`: lift.py), each as the literals of its members, written as

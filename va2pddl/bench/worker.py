@@ -19,7 +19,7 @@ from pathlib import Path
 
 from ..engines.deferred import defer
 from . import configs
-from .score import causes, groups
+from .score import causes, groups, no_fix
 
 
 def _stop(signum, _frame):
@@ -74,6 +74,7 @@ def run(domain: str, problem: str, config: str, timeout: float) -> dict:
         "mentions": mentions(report),
         "causes": causes(report),
         "groups": groups(report),
+        "no_fix": no_fix(report),
         "repairs": report["repairs"],
         # the search's wall time: its checks may run side by side
         "repair_seconds": e.repair_search.seconds,

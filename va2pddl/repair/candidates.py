@@ -166,12 +166,21 @@ def tiers(run: Run, task: Task, vset: VirtualSet) -> tuple[list[Candidate], list
     return main, rest
 
 
+def one_fact(c: Candidate) -> Atom | None:
+    """The fact of a candidate that adds one fact to the initial state and does nothing
+    else; None for any other candidate."""
+    if len(c) != 1 or c[0].kind != ADD_FACT or not isinstance(c[0].literal, Atom):
+        return None
+    return c[0].literal
+
+
 def _futile(c: Candidate, facts: frozenset) -> bool:
-    return len(c) == 1 and c[0].kind == ADD_FACT and c[0].literal in facts
+    return one_fact(c) in facts
 
 
 def _one_fact_of(c: Candidate, preds: frozenset[str]) -> bool:
-    return len(c) == 1 and c[0].kind == ADD_FACT and atom_of(c[0].literal).pred in preds
+    fact = one_fact(c)
+    return fact is not None and fact.pred in preds
 
 
 def _out_of_reach(run: Run, task: Task) -> list[Literal]:

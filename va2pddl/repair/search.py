@@ -41,7 +41,7 @@ from ..model import Task
 from ..orchestrate import Call, Run, Solver
 from ..pddl.build import to_up
 from ..virtual import VirtualSet
-from .candidates import Candidate, rank, tiers
+from .candidates import Candidate, one_fact, rank, tiers
 from .changes import ADD_EFFECT, ADD_FACT, REMOVE_FACT, Change, apply, describe
 from .schema import idle
 
@@ -97,6 +97,9 @@ class Repairs:
     calls: tuple[Call, ...] = ()
     searched: bool = False  # False: no search was made (solved, unexplained, or off)
     seconds: float = 0.0  # the search's wall time (its checks may run side by side)
+    # the facts whose check, each added alone to the initial state, ended in a proof that
+    # there is no plan (a candidate of one fact whose call ended `unsolvable`)
+    no_plan: frozenset[Atom] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,7 @@ def search(
     deadline = time.perf_counter() + bounds.seconds
     found: list[Repair] = []
     calls: list[Call] = []
+    no_plan: set[Atom] = set()
     cut = None
     # calls kept for the fallbacks, should the main candidates give no repair that changes
     # more than the initial state (the facts of a lack put its literal in place, and the
@@ -176,6 +180,8 @@ def search(
         cand, repair, call = checks.oldest()
         if call is not None:
             calls.append(call)
+            if call.status == "unsolvable" and (fact := one_fact(cand)) is not None:
+                no_plan.add(fact)
         if repair is not None and not (enough() or covered(cand)):
             # a repair that a later one (a fallback) holds a part of is not minimal
             found[:] = [r for r in found if not set(repair.changes) < set(r.changes)]
@@ -249,7 +255,9 @@ def search(
         )
     )
     seconds = time.perf_counter() - (deadline - bounds.seconds)
-    return Repairs(tuple(found), len(calls), len(cands), cut, tuple(calls), True, seconds)
+    return Repairs(
+        tuple(found), len(calls), len(cands), cut, tuple(calls), True, seconds, frozenset(no_plan)
+    )
 
 
 class _Checks:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from html import escape
 
-from ..explain import Explanation, ruled_out
+from ..explain import Explanation, not_a_fix, ruled_out
 from ..model import NORMAL
 from ..repair.changes import describe
 from .graph import needs_svg
@@ -73,6 +73,8 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         if e.missing.others_ruled_out:
             said = escape(ruled_out(e.missing))
             body += [f"<p>{said[0].upper()}{said[1:]}.</p>"]
+    if e.no_fix:
+        body.append(f"<p>Not a fix alone: {escape(not_a_fix(e.no_fix))}.</p>")
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes) + r.via), str(r.plan_length), str(r.plan_cost)]

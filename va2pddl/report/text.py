@@ -6,7 +6,7 @@ import json
 
 from rich.markup import escape
 
-from ..explain import Explanation, PlanStep, ruled_out
+from ..explain import Explanation, PlanStep, not_a_fix, ruled_out
 from ..model import NORMAL
 from ..orchestrate.calls import RELAXATION
 from ..repair.changes import describe
@@ -92,6 +92,8 @@ def as_markdown(e: Explanation) -> str:
         if e.missing.others_ruled_out:
             said = ruled_out(e.missing)
             out += ["", f"{said[0].upper()}{said[1:]}."]
+    if e.no_fix:
+        out += ["", f"Not a fix alone: {not_a_fix(e.no_fix)}."]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
