@@ -1149,13 +1149,14 @@ def test_a_ring_atom_that_a_check_proved_to_give_no_plan_alone_is_said_no_fix():
     assert "Not a fix alone: adding carry(Ball1, right)" in as_html(e)
 
 
-def test_a_check_that_ran_out_proves_no_fix():
+def test_a_check_that_ran_out_proves_nothing():
     task = api.load(*NO_BALL)
     vset, run = _vset(task), _layout_run(task)
     solver = Answers({"carry(Ball1, left)"}, late={"carry(Ball1, right)"})
     r = search(run, task, vset, solver, PLANNERS["fast-downward"])
+    asked = [c.status for c in r.calls if "carry(Ball1, right)" in c.goal]
     right = _atom("carry", "Ball1", "right")
-    assert solver.calls >= 2 and right not in r.no_plan
+    assert asked == ["timeout"] and right not in r.no_plan
     e = explanation(run, task, vset, r)
     assert e.no_fix == () and "not a fix alone" not in e.text
     assert len(causes(e.to_dict())) == 2 and no_fix(e.to_dict()) == []
@@ -1172,18 +1173,6 @@ def test_a_ring_atom_the_fact_search_proved_futile_is_said_no_fix():
     assert explanation(replace(run, futile=frozenset({other})), task, vset).no_fix == ()
 
 
-def test_only_semi_steps_and_ring_atoms_that_give_no_plan_alone_are_no_fix():
-    step = {"action": "v", "args": [], "atom": "at(t1,s1)", "positive": True}
-    report = {
-        "virtual_steps": [{**step, "kind": "semi"}, {**step, "atom": "in(p1,t1)", "kind": "full"}],
-        "ring": ["at(t1,s1)", "at(t1,s2)"],
-        "no_plan_alone": ["at(t1,s1)", "in(p1,t1)"],
-    }
-    # a full step's literal stays a cause told: no action makes it, though no fix alone
-    assert no_fix(report) == ["at(t1,s1)"]
-    assert [c[2] for c in causes(report)] == ["at(t1,s1)", "in(p1,t1)", "at(t1,s2)"]
-
-
 TRANSPORT = FREECELL.parent / "transport-opt08-strips" / "p21"
 
 
@@ -1191,14 +1180,16 @@ TRANSPORT = FREECELL.parent / "transport-opt08-strips" / "p21"
 def test_transport_without_a_packages_place_says_which_ring_atom_is_no_fix(tmp_path):
     """A competition transport task without `(at package-1 city-3-loc-1)`, with the real
     planners: package-1 is nowhere, and stage 2 ends in a ring at(package-1, ...) <->
-    in(package-1, truck-2). Putting the package in the truck alone gives no plan: truck-2
-    stays at its top level, capacity-4, and a drop needs a level above it. A call of the
-    fact search proved it."""
+    in(package-1, truck-2). Putting the package in the truck alone gives no plan: the
+    truck's capacity level then counts one package too few, so one package always stays
+    in it, and the goal places both. A call of the run proved it, and the line says so."""
     text = (TRANSPORT / "problem.pddl").read_text()
     (tmp_path / "problem.pddl").write_text(text.replace("(at package-1 city-3-loc-1)", ""))
     task = api.load(TRANSPORT / "domain.pddl", tmp_path / "problem.pddl")
     e = api.explain(task)
-    assert e.ring is not None and "not a fix alone: adding in(package-1, truck-2)" in e.text
+    assert e.ring is not None and "in(package-1,truck-2)" in e.ring, e.text
+    assert any(g.startswith("at(package-1,") for g in e.ring)
+    assert "not a fix alone: adding in(package-1, truck-2)" in e.text
     report = e.to_dict()
     assert report["no_plan_alone"] == ["in(package-1,truck-2)"]
     assert no_fix(report) == ["in(package-1,truck-2)"]

@@ -192,10 +192,8 @@ def explanation(
     )
     full = _full_lacks(plan or (), vset, task)
     lacks = tuple(g for g, _ in full) + tuple(lifted(list(run.no_action), task.domain))
-    lines = _text(run, plan or (), vset, task)
     no_fix = _no_fix(run, plan or (), vset, repairs)
-    if no_fix:
-        lines.append(f"not a fix alone: {not_a_fix(no_fix)}")
+    lines = _text(run, plan or (), vset, task, no_fix)
     lines += _repairs(repairs)
     lines.append(trust(run))
     return Explanation(
@@ -242,7 +240,8 @@ def not_a_fix(atoms: tuple[Atom, ...]) -> str:
     if len(atoms) == 1:
         return f"adding {spaced(atoms[0])} to the initial state gives no plan (a call proved it)"
     each = " or ".join(map(spaced, atoms))
-    return f"adding {each}, each alone, to the initial state gives no plan (calls proved it)"
+    said = "gives no plan (proved by the calls made)"
+    return f"adding {each}, each alone, to the initial state {said}"
 
 
 def _finding(f: Finding) -> dict:
@@ -311,7 +310,7 @@ def trust(run: Run) -> str:
     return "trust: " + "; ".join(parts)
 
 
-def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
+def _text(run: Run, plan, vset: VirtualSet, task: Task, no_fix: tuple[Atom, ...] = ()) -> list[str]:
     if run.verdict == "solved":
         cost = task.plan_cost(plan, vset.all)
         n = len(run.plan or ())
@@ -359,6 +358,8 @@ def _text(run: Run, plan, vset: VirtualSet, task: Task) -> list[str]:
             "state where it applies): "
             + ", ".join(str(s) + (f" (x{n})" if n > 1 else "") for s, n in semi)
         )
+    if no_fix:  # what the layout needs, but no way out of it
+        lines.append(f"not a fix alone: {not_a_fix(no_fix)}")
     lines += _missing(run.missing)
     lines += [f"note: {n}" for n in run.notes]
     if run.unknown:

@@ -134,7 +134,9 @@ def with_fact_actions(
     task: Task, atoms: tuple[Atom, ...], cost: int
 ) -> tuple[Task, tuple[Action, ...]]:
     """The task and its actions (the normal ones reading the copies, then one `va_fact_p`
-    a predicate) in which a plan may make any of `atoms` true at `cost` a fact."""
+    a predicate) in which a plan may make any of `atoms` true at `cost` a fact. The atoms
+    must be of static predicates: the normal actions read the copies but do not write them,
+    so a proof of no plan holds for each atom added alone at the start (Run.futile)."""
     assert task.problem is not None
     by_pred = _by_predicate(atoms)
     preds = list(task.domain.predicates)

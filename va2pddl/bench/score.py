@@ -1,6 +1,7 @@
 """Whether an explanation names a known flaw: causes(report) lists the literals a report
 gives as its cause, names_flaw(flaw, causes) scores them against what `va2pddl flaws`
-removed, and restores(flaw, repairs) says whether a verified repair puts it back.
+removed, restores(flaw, repairs) says whether a verified repair puts it back, and
+no_fix(report) lists the ring and semi steps' atoms that the report says are no fix alone.
 
 A cause is a virtual step's effect, a ring atom, the layout's subgoal that the normal
 actions reach alone (`reached_alone`), a goal-subset atom, an unmet static atom (issue 10,
@@ -54,19 +55,12 @@ def causes(report: dict) -> list[Cause]:
 
 
 def no_fix(report: dict) -> list[str]:
-    """The ring atoms and semi steps' atoms among the causes that the report says, each
-    added alone to the initial state, give no plan (`no_plan_alone`: a part of the layout
-    problem, not a way out of it), written as the bench's rows write causes. They still
-    name the flaw (issue 10 counts a ring atom); the precision figures leave them out of
-    the causes told (benchmarks/precision.py)."""
-    said = {c for text in report.get("no_plan_alone", ()) for c in literals(text)}
-    parts = [c for text in report.get("ring") or () for c in literals(text)]
-    for step in report.get("virtual_steps", ()):
-        if step.get("atom") and step.get("kind") == "semi":
-            ((pred, _, atom),) = literals(step["atom"])
-            parts.append((pred, bool(step["positive"]), atom))
-    kept = dict.fromkeys(c for c in parts if c in said)
-    return [atom if positive else f"not {atom}" for _p, positive, atom in kept]
+    """The ring atoms and semi steps' atoms that the report says, each added alone to the
+    initial state, give no plan (`no_plan_alone`: a part of the layout problem, not a way
+    out of it), written as the bench's rows write causes. They still name the flaw (issue
+    10 counts a ring atom); the precision figures leave them out of the causes told
+    (benchmarks/precision.py)."""
+    return [atom for text in report.get("no_plan_alone", ()) for _p, _pos, atom in literals(text)]
 
 
 def groups(report: dict) -> list[tuple[str, ...]]:

@@ -115,7 +115,8 @@ class Run:
     # give no plan (facts.py; 0: no such proof), so the repair search skips them
     ruled_out: int = 0
     # Beyond the paper: the facts that calls proved, each added alone, to give no plan
-    # (facts.py), whether or not they were all the candidates: the repair search skips them
+    # (facts.py), whether or not they were all the candidates: the repair search skips them,
+    # and the report names those of them in the ring or a semi step (explain._no_fix)
     futile: frozenset[Atom] = frozenset()
 
     @property

@@ -53,6 +53,8 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         if e.ring:
             ring = " → ".join(escape(g) for g in (*e.ring, e.ring[0]))
             body.append(f"<p>Ring: <code>{ring}</code></p>")
+    if e.no_fix:  # the ring's or a semi step's atoms
+        body.append(f"<p>Not a fix alone: {escape(not_a_fix(e.no_fix))}.</p>")
     if e.plan:
         rows = [
             [str(i), f"<code>{escape(str(s))}</code>", f'<span class="kind">{s.kind}</span>']
@@ -73,8 +75,6 @@ def as_html(e: Explanation, title: str = "va2pddl report") -> str:
         if e.missing.others_ruled_out:
             said = escape(ruled_out(e.missing))
             body += [f"<p>{said[0].upper()}{said[1:]}.</p>"]
-    if e.no_fix:
-        body.append(f"<p>Not a fix alone: {escape(not_a_fix(e.no_fix))}.</p>")
     if e.repairs:
         rows = [
             [str(i), escape(describe(r.changes) + r.via), str(r.plan_length), str(r.plan_cost)]

@@ -77,6 +77,8 @@ def as_markdown(e: Explanation) -> str:
         out += ["", "### Goal list", ""] + [f"{i}. `{g}`" for i, g in enumerate(e.goal_list, 1)]
     if e.ring:
         out += ["", "Ring: " + " → ".join(f"`{g}`" for g in (*e.ring, e.ring[0]))]
+    if e.no_fix:
+        out += ["", f"Not a fix alone: {not_a_fix(e.no_fix)}."]
     if e.goal_list:  # drawn where the viewer shows inline SVG
         out += ["", needs_svg(e)]
     if e.static_unmet:
@@ -92,8 +94,6 @@ def as_markdown(e: Explanation) -> str:
         if e.missing.others_ruled_out:
             said = ruled_out(e.missing)
             out += ["", f"{said[0].upper()}{said[1:]}."]
-    if e.no_fix:
-        out += ["", f"Not a fix alone: {not_a_fix(e.no_fix)}."]
     if e.repairs:
         out += ["", "### Repairs", "", "| # | change | plan steps | plan cost |"]
         out += ["| ---: | --- | ---: | ---: |"]
