@@ -1197,3 +1197,22 @@ def test_transport_without_a_packages_place_says_which_ring_atom_is_no_fix(tmp_p
     fact = Atom("in", (Const("package-1"), Const("truck-2")))
     fixed = apply(task, (Change("add_fact", "init", fact),))
     assert api.plan(fixed, "lama+blind", 120).outcome.status == "unsolvable"
+
+
+def test_an_alternative_cause_keeps_the_first_runs_proofs(monkeypatch):
+    """A fact that the first run's calls proved, added alone, to give no plan gives none
+    for the same task's other causes either: an alternative run carries it (Run.futile),
+    so its report can say which of its ring atoms is no fix."""
+    from va2pddl import orchestrate as orch
+
+    alt = importlib.import_module("va2pddl.orchestrate.alternatives")
+    task = api.load(*NO_BALL)
+    c = orch.Caller(task, _vset(task), Script(set()), PLANNERS["fd-greedy"])
+    right = _atom("carry", "Ball1", "right")
+    first = replace(_layout_run(task), futile=frozenset({right}))
+    other = Run("layout", 2, "test", ring=((right,), (_atom("at", "Ball1", "roomA"),)))
+    monkeypatch.setattr(alt, "used_literals", lambda _c, r: r.ring[0] if r is first else ())
+    monkeypatch.setattr(alt, "orchestrate", lambda _c, _found: other)
+    (run,) = alt.alternatives(c, first, 2)
+    assert run.futile == {right}
+    assert explanation(run, task, _vset(task)).no_fix == (right,)

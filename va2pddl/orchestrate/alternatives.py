@@ -67,6 +67,9 @@ def alternatives(c: Caller, first: Run, k: int) -> list[Run]:
         )
         c.progress(f"alternative {len(runs) + 2}: without {', '.join(map(str, new))}")
         run = orchestrate(caller, Found(goal_list=(goal,), goal=goal))
+        # the first run's proofs hold here too (the same normal actions and initial state):
+        # each of these facts, added alone, gives no plan (Run.futile)
+        run = replace(run, futile=run.futile | first.futile)
         cause = cause_literals(caller, run)
         if run.verdict in ("solved", "unexplained") or cause <= named:
             break
