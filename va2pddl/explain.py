@@ -231,7 +231,7 @@ def _no_fix(run: Run, plan, vset: VirtualSet, repairs: Repairs) -> tuple[Atom, .
     way out of it."""
     proved = run.futile | repairs.no_plan
     parts = [lit for g in run.ring or () for lit in g]
-    parts += [ground_effect(vset.by_name[s.action], s.args) for s in plan if s.kind == SEMI]
+    parts += vset.literals(s for s in plan if s.kind == SEMI).values()
     return tuple(dict.fromkeys(a for a in parts if isinstance(a, Atom) and a in proved))
 
 
@@ -310,7 +310,7 @@ def trust(run: Run) -> str:
     return "trust: " + "; ".join(parts)
 
 
-def _text(run: Run, plan, vset: VirtualSet, task: Task, no_fix: tuple[Atom, ...] = ()) -> list[str]:
+def _text(run: Run, plan, vset: VirtualSet, task: Task, no_fix: tuple[Atom, ...]) -> list[str]:
     if run.verdict == "solved":
         cost = task.plan_cost(plan, vset.all)
         n = len(run.plan or ())
