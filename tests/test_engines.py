@@ -95,9 +95,12 @@ def test_a_status_is_not_believed_on_its_face(up_status, log, expected):
     assert _status(up_status, False, log)[0] == expected
 
 
-def test_an_enhsp_proof_is_confirmed_and_a_disagreement_wins(monkeypatch):
+@pytest.mark.parametrize("name", ["enhsp-opt", "enhsp"])
+def test_an_enhsp_proof_is_confirmed_and_a_disagreement_wins(monkeypatch, name):
     """Unit test with scripted calls: ENHSP's "unsolvable" (its heuristic can overflow on
-    long plans) is checked by fd-hmax; when fd-hmax finds a plan, that answer is returned."""
+    long plans; up_enhsp takes any exit 0 without a plan for a proof) is checked by fd-hmax,
+    for the satisficing entry as for the optimal one; when fd-hmax finds a plan, that answer
+    is returned."""
     import importlib
 
     from va2pddl.engines import Outcome, Step
@@ -105,15 +108,15 @@ def test_an_enhsp_proof_is_confirmed_and_a_disagreement_wins(monkeypatch):
     solve_module = importlib.import_module("va2pddl.engines.solve")
 
     answers = {
-        "enhsp-opt": Outcome("unsolvable", "enhsp-opt", seconds=1.0),
+        name: Outcome("unsolvable", name, seconds=1.0),
         "fd-hmax": Outcome("solved", "fd-hmax", (Step("a", ()),), True, 2.0),
     }
     monkeypatch.setattr(solve_module, "_solve_once", lambda _prob, p, _t: answers[p.name])
-    outcome = solve_module.solve(None, PLANNERS["enhsp-opt"], 10)
+    outcome = solve_module.solve(None, PLANNERS[name], 10)
     assert outcome.status == "solved" and outcome.seconds == 3.0
-    assert "enhsp-opt answered unsolvable, but fd-hmax answered solved" in outcome.reason
+    assert f"{name} answered unsolvable, but fd-hmax answered solved" in outcome.reason
     answers["fd-hmax"] = Outcome("unsolvable", "fd-hmax", seconds=2.0)
-    assert solve_module.solve(None, PLANNERS["enhsp-opt"], 10).status == "unsolvable"
+    assert solve_module.solve(None, PLANNERS[name], 10).status == "unsolvable"
 
 
 def test_validation_on_the_plans_part_of_the_problem_still_rejects_a_bad_plan():

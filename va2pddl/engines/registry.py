@@ -41,7 +41,8 @@ class Planner:
     verified: bool = True  # False: capabilities are the engine's own claim
     # A planner whose "unsolvable" is checked by this one before it is believed: ENHSP's
     # heuristic overflows on long plans (seen on a 100-room corridor) and it then prints
-    # "unsolvable".
+    # "unsolvable", and up_enhsp takes every exit 0 without a plan for a proof, whatever
+    # ENHSP's configuration (both ENHSP entries are confirmed).
     confirm_with: str | None = None
     # Options for Fast Downward's translator (UP's `fast-downward` engine takes them;
     # `fast-downward-opt` does not). Skipping the variable reordering is sound for every
@@ -198,7 +199,9 @@ PLANNERS: dict[str, Planner] = {
             "enhsp",
             "enhsp",
             supports=_ALL - {"action_costs"},
-            note="ENHSP greedy best-first with h^add; satisficing, ignores action costs",
+            confirm_with="fd-hmax",
+            note="ENHSP greedy best-first with h^add; satisficing, ignores action costs; a "
+            "proof of no plan is confirmed by fd-hmax",
         ),
     )
 }
