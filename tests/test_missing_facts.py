@@ -26,7 +26,7 @@ from va2pddl.missing_facts import (
     with_fact_actions,
 )
 from va2pddl.orchestrate import facts
-from va2pddl.orchestrate.run import Run, Why
+from va2pddl.orchestrate.run import Call, Run, Why
 from va2pddl.peers import mirrored, missing_twins, odd
 from va2pddl.repair import Bounds
 from va2pddl.report.html import as_html
@@ -169,6 +169,26 @@ def test_a_call_without_an_answer_names_no_fact_and_says_so():
     found = facts.missing_fact(c)
     assert found.missing is None and found.ruled_out == 0
     assert found.note.startswith("the search for a missing static fact ended timeout")
+
+
+@pytest.mark.parametrize(
+    "stage0, limit",
+    [
+        ((), 5.0),  # no stage-0 call recorded: FACTS_SECONDS
+        ((("unsolvable", 1.0),), 5.0),  # a short proof: still FACTS_SECONDS
+        ((("unsolvable", 3.8), ("unsolvable", 1.0)), 11.4),  # 3 times the longest proof
+        ((("unsolvable", 100.0),), 30.0),  # up to FACTS_MAX_SECONDS
+        ((("timeout", 50.0), ("solved", 20.0)), 5.0),  # no proof: nothing to scale by
+    ],
+)
+def test_a_fact_call_may_take_three_times_stage_0s_proof_of_no_plan(stage0, limit):
+    """A fact call searches about the states that stage 0's proof searched: its limit is
+    3 times that proof's time, where that is longer than the fixed 5 s, and at most 30 s."""
+    c, fake = roads_caller([NO])
+    c.calls.extend(Call(0, "at(crate1,market)", s, t, purpose="stage") for s, t in stage0)
+    c.calls.append(Call(0, "at(crate1,market)", "unsolvable", 90.0, purpose="goal_subset"))
+    facts.missing_fact(c)
+    assert fake.limits == [pytest.approx(limit)]
 
 
 def test_a_proof_that_no_one_fact_gives_a_plan_rules_every_candidate_out():

@@ -46,9 +46,11 @@ class Scripted:
     def __init__(self, answers):
         self.answers = list(answers)
         self.seen = []
+        self.limits = []  # each call's time limit
 
     def __call__(self, problem, planner, timeout):
         self.seen.append(problem)
+        self.limits.append(timeout)
         answer = self.answers.pop(0)
         if answer.plan is not None:
             steps = _instances(problem, answer.plan)

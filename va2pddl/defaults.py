@@ -39,6 +39,13 @@ RECHECK_SHARE = 0.25
 #: seconds each call of the search for missing static facts may take (orchestrate/facts.py):
 #: it runs after a verdict, so it may add to every run's wall time
 FACTS_SECONDS = 5.0
+#: ... or this many times stage 0's proof of no plan, where that is longer, up to
+#: FACTS_MAX_SECONDS: a fact call searches the task with at most one fact added, so about
+#: the states that stage 0 searched, and a fixed bound alone is the machine's speed. On
+#: bag-barman the call that names the fact took 0.9 to 1.6 times stage 0's proof (prob02:
+#: 5.01 s after a 3.2 s proof, past the 5 s; prob01: 4.5 s, and at 5 s in another run)
+FACTS_SCALE = 3.0
+FACTS_MAX_SECONDS = 30.0
 
 #: the defaults of `explain`'s --repairs, --repair-time, --repair-call-time, and how many
 #: repairs are wanted

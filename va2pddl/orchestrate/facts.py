@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from ..defaults import FACTS_SECONDS
+from ..defaults import FACTS_MAX_SECONDS, FACTS_SCALE, FACTS_SECONDS
 from ..dsl.syntax import Atom, Const, Not, atom_of, atoms_of
 from ..engines import Outcome
 from ..left_out import left_out
@@ -367,4 +367,16 @@ def _call(c: Caller, atoms: tuple[Atom, ...], tag: str, build=with_fact_actions)
     normal = len(c.task.domain.actions)
     task, one = at_most_one(task, actions[normal:])
     goal = c.task.problem.goal
-    return c.call(3, goal, task, actions[:normal] + one, "facts", tag, within=FACTS_SECONDS)
+    return c.call(3, goal, task, actions[:normal] + one, "facts", tag, within=facts_within(c))
+
+
+def facts_within(c: Caller) -> float:
+    """The seconds a fact call may take: FACTS_SECONDS, or FACTS_SCALE times the run's
+    longest stage-0 proof of no plan where that is longer, up to FACTS_MAX_SECONDS."""
+    proofs = [
+        x.seconds
+        for x in c.calls
+        if x.stage == 0 and x.purpose == "stage" and x.status == "unsolvable"
+    ]
+    scaled = min(FACTS_SCALE * max(proofs, default=0.0), FACTS_MAX_SECONDS)
+    return max(FACTS_SECONDS, scaled)
