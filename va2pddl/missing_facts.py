@@ -144,6 +144,7 @@ def with_fact_actions(
     added: list[Action] = []
     for name, rows in by_pred.items():
         p = task.domain.predicate(name)
+        assert p.static, f"{name} is dynamic: with_start_facts adds its facts"
         may, allowed = _may(p, rows)
         preds += [Predicate(HAS_PREFIX + name, p.arity, False), may]
         init += [Atom(HAS_PREFIX + name, f.args) for f in task.problem.init if f.pred == name]
