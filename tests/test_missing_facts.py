@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -706,6 +707,31 @@ def test_a_removed_initial_fact_of_a_dynamic_predicate_is_named(tmp_path):
     assert f"initial fact missing: adding {got['fact']} to the initial state" in e.text
     assert any(c.goal.endswith(facts.START) and c.purpose == "facts" for c in e.calls)
     assert "Initial fact whose addition gives a plan" in as_markdown(e)
+
+
+FREECELL = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "solvable" / "freecell"
+
+
+@pytest.mark.skipif(not FREECELL.is_dir(), reason="needs ../shared/benchmarks")
+def test_the_subgoal_whose_achievers_are_blocked_is_tried_as_an_initial_fact(tmp_path):
+    """The real planners, on a competition freecell task without `(ON C2 SA)`: stage 3
+    finds every move that puts C2 on SA blocked by the false `canstack(C2, SA)`, and no
+    fact that peers have gives a plan. The last try, the fact that the plan one level up
+    needs, is the removed one, and its plan is validated."""
+    source = FREECELL / "probfreecell-2-3"
+    text = (source / "problem.pddl").read_text()
+    assert "(ON C2 SA)" in text
+    (tmp_path / "problem.pddl").write_text(text.replace("(ON C2 SA)", ""))
+    task = api.load(source / "domain.pddl", tmp_path / "problem.pddl")
+    e = api.explain(task, repair=NO_REPAIR)
+    report = e.to_dict()
+    assert report["status"] == "static_unmet" and report["goal_list"][-1] == "on(C2,SA)"
+    got = report["missing_fact"]
+    assert got is not None and (got["fact"], got["static"]) == ("on(C2,SA)", False), e.text
+    assert "initial fact missing: adding on(C2, SA) to the initial state" in e.text
+    tags = [c.goal for c in e.calls if c.purpose == "facts"]
+    assert tags[-1].endswith(facts.START_NEEDED), tags
+    assert any(t.endswith(facts.START) for t in tags[:-1]), tags  # the peers' facts first
 
 
 #: two lamps: lamp2 is neither on nor off, and lamp1, its one peer, is off

@@ -46,6 +46,7 @@ TWIN_ANY = " [one static fact added, the twin of a fact]"
 START = " [one initial fact added, that peers have]"
 START_ONE = " [one initial fact added, that a peer has]"
 START_LEFT = " [one initial fact added, of a predicate that has none]"
+START_NEEDED = " [one initial fact added, that the goal list needs]"
 ODD_NAMED = " [one unmet static fact added, that peers have]"
 #: how a call for one more fact, among the candidates of the call that found one, is tagged
 OTHER = " [another of them]"
@@ -82,10 +83,12 @@ def with_missing(c: Caller, out: Run) -> Run:
         out.verdict == "lack_of_action" and not out.findings and not _some_schema_makes(c, out)
     )  # no action has the effect: a static fact would not give it one
     lits = _cause_literals(c, out)
+    # what a plan one level up needs, where stage 3 found its achievers blocked
+    needed = out.goal_list[-1] if out.verdict == "static_unmet" and out.goal_list[1:] else ()
     start: list[Search] = []  # the search for an initial fact, once made
 
     def initial() -> bool:
-        start.append(missing_start(c, lits))
+        start.append(missing_start(c, lits, needed))
         return start[-1].missing is not None
 
     if not unfillable:  # an unexplained run becomes static_unmet with a static fact only
@@ -111,7 +114,9 @@ def _time_left(c: Caller) -> bool:
     return left is None or left > 0  # else the run's time is spent: no call would be made
 
 
-def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
+def missing_start(
+    c: Caller, lits: list[Atom | Not] | tuple = (), needed: tuple[Atom | Not, ...] = ()
+) -> Search:
     """The initial fact of a dynamic predicate that gives the task a plan, if a call finds
     one. First, where a true literal of `lits` (the cause's) is of a predicate that no
     initial fact has, the facts that the atoms added beside it ground (left_out.py:
@@ -121,7 +126,11 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     airport segment neither occupied nor not_occupied, where every other segment is one
     of them); where that call ends without a plan, one more with the facts that a single
     peer has too (barman's left hand neither empty nor holding, where the right one is
-    empty). Each is one call in which a plan may add one of them before its first step
+    empty). Last, where those give none, the atoms of `needed` (the subgoal whose
+    achievers stage 3 found blocked on static facts) that are false at the start:
+    freecell without `on(C2, SA)` has every move that puts C2 on SA blocked by the false
+    `canstack(C2, SA)`, and the plan one level up needs `on(C2, SA)` itself. Each is one
+    call in which a plan may add one of them before its first step
     (missing_facts.with_start_facts). A plan is validated; a call without one claims
     nothing (beyond the paper; README, "A missing initial fact")."""
     assert c.task.problem is not None
@@ -145,6 +154,11 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
     def peers_have(least: int) -> Callable[[], tuple[Atom, ...]]:
         return lambda: tuple(missing_facts(c.task, objects, dynamic, least, keep))
 
+    def needs() -> tuple[Atom, ...]:
+        init = set(c.task.problem.init) if c.task.problem else set()
+        atoms = (x for x in needed if isinstance(x, Atom) and x.is_ground)
+        return tuple(a for a in atoms if a.pred in dynamic and a not in init and keep(a))
+
     tried: set[Atom] = set()
     proved: set[Atom] = set()  # each, added alone, gives no plan
     o = None
@@ -152,6 +166,7 @@ def missing_start(c: Caller, lits: list[Atom | Not] | tuple = ()) -> Search:
         (left, START_LEFT, "of a predicate that has none"),
         (peers_have(2), START, "that peers have"),
         (peers_have(1), START_ONE, "that peers have"),
+        (needs, START_NEEDED, "that the goal list needs"),
     ):
         if o is not None and not _time_left(c):
             break
