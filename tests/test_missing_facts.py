@@ -1043,3 +1043,22 @@ def test_a_lacking_twin_that_matches_a_named_atom_is_tried_before_the_matching_o
     assert found.missing is None and found.ruled_out == 0  # a bound cut the candidates
     assert tried[0] == (facts.TWIN, (atom("road(d,c)"),)), tried
     assert tried[1] == (facts.NAMED, cut.atoms), tried
+
+
+@pytest.mark.parametrize("verdict, offered", [("static_unmet", True), ("layout", False)])
+def test_only_a_static_verdict_offers_its_blocked_subgoal_as_an_initial_fact(
+    monkeypatch, verdict, offered
+):
+    """The initial-fact search gets the last subgoal (whose achievers stage 3 found blocked)
+    for a static precondition unmet only: a layout's atoms are the repairs' candidates."""
+    c, _ = roads_caller([])
+    seen = []
+
+    def start(_c, _lits, needed=()):
+        seen.append(needed)
+        return facts.Search()
+
+    monkeypatch.setattr(facts, "missing_start", start)
+    monkeypatch.setattr(facts, "_with_static", lambda _c, out, _before=None: out)
+    facts.with_missing(c, replace(_blocked(), verdict=verdict))
+    assert seen == [(atom("at(van1,market)"),) if offered else ()]
