@@ -136,6 +136,7 @@ def missing_start(
     assert c.task.problem is not None
     dynamic = {p.name for p in c.task.domain.predicates if not p.static}
     wanted = {a for g in c.task.problem.goal for a, positive in atoms_of(g) if positive}
+    init = set(c.task.problem.init)
 
     # a goal atom is what the task asks for, not a fact it lacks; nor is a second floor
     # for a lift that is at one (peers.second_value), or a floor it cannot reach (its
@@ -155,7 +156,6 @@ def missing_start(
         return lambda: tuple(missing_facts(c.task, objects, dynamic, least, keep))
 
     def needs() -> tuple[Atom, ...]:
-        init = set(c.task.problem.init) if c.task.problem else set()
         atoms = (x for x in needed if isinstance(x, Atom) and x.is_ground)
         return tuple(a for a in atoms if a.pred in dynamic and a not in init and keep(a))
 
