@@ -13,8 +13,10 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from . import started
 from .console import LazyConsole, escape
 from .defaults import (
+    END_SECONDS,
     FAST_PLANNER,
     FAST_PORTFOLIO,
     MAX_CHECKS,
@@ -418,7 +420,7 @@ def explain_cmd(
 ) -> None:
     """Plan; when planning fails, find out why with virtual actions (stages 0 to 3), and
     which changes, each with a validated plan, would make a plan exist."""
-    began = time.perf_counter()  # --timeout counts from here: reading the files is in it
+    began = started.take()  # --timeout counts from here: reading the files is in it
     from . import api
     from .progress import Progress
     from .repair import Bounds
@@ -463,9 +465,12 @@ def explain_cmd(
 
 def _left(timeout: float | None, began: float) -> float | None:
     """What is left of a command's `--timeout` once the files are read, counted from
-    `began`, the start of the command (not of the process: the app may run many commands,
-    as the tests do)."""
-    return None if timeout is None else max(timeout - (time.perf_counter() - began), 0.01)
+    `began`: the process's start for the command the console entry point runs, else the
+    command's own start (the app may run many commands, as the tests do; started.py),
+    less END_SECONDS for the report and the exit."""
+    if timeout is None:
+        return None
+    return max(timeout - END_SECONDS - (time.perf_counter() - began), 0.01)
 
 
 def _report(e: Explanation, fmt: ReportFormat, output: Path | None) -> None:
@@ -701,7 +706,9 @@ def run() -> None:
 
 def main() -> None:
     """Console entry point: `run`, and the process ends without the interpreter's teardown
-    of its modules (fast_exit.py)."""
+    of its modules (fast_exit.py). A command's limit counts from the process's start
+    (started.py)."""
+    started.mark()
     try:
         run()
     except SystemExit as stop:

@@ -1,0 +1,40 @@
+"""`explain --timeout` counts from the start of the process (started.py)."""
+
+import subprocess
+import sys
+import time
+
+import pytest
+
+from va2pddl import cli, started
+from va2pddl.defaults import END_SECONDS
+
+
+def test_a_new_process_is_young_and_this_one_is_older():
+    age = started.process_age()
+    assert age > 0.0  # pytest has been running for a while
+    # a child python that reads its own age at once, before any import of ours
+    code = "from va2pddl import started; print(started.process_age())"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    young = float(out.stdout)
+    assert 0.0 <= young < age
+    assert young < 5.0
+
+
+def test_the_first_command_after_mark_counts_from_the_process_start(monkeypatch):
+    monkeypatch.setattr(started, "process_age", lambda: 2.5)
+    started.mark()
+    first = started.take()
+    assert time.perf_counter() - first == pytest.approx(2.5, abs=0.5)
+    # a later command (the app run in-process again) counts from its own start
+    later = started.take()
+    assert time.perf_counter() - later < 0.5
+
+
+def test_the_limit_left_keeps_the_end_of_the_run_and_the_time_spent():
+    began = time.perf_counter() - 3.0
+    left = cli._left(20.0, began)
+    assert left is not None
+    assert 20.0 - END_SECONDS - 3.5 < left <= 20.0 - END_SECONDS - 3.0
+    assert cli._left(None, began) is None
+    assert cli._left(1.0, began) == 0.01  # spent already: a last moment, not a negative limit
