@@ -24,9 +24,11 @@ SWITCH_SECONDS = 10.0
 #: of the tests and the bench suite was measured on (README, "Sharing the translation")
 SHARE_ATOMS = 50_000
 
-#: seconds of `explain --timeout` kept for the end of a run, after the last call: its kill,
-#: the report and the exit took 0.03 to 0.04 s on bag-gripper prob03 (README, `--timeout`)
-END_SECONDS = 0.1
+#: seconds of `explain --timeout` kept for the end of a run (README, `--timeout`): on
+#: bag-gripper prob03, whose stage-0 portfolio runs to the limit, the killed planners'
+#: calls ended 0.03 s past their deadline at --timeout 20 and 120, 0.11 s past it at 300,
+#: and the report and the exit took 0.01 to 0.02 s more
+END_SECONDS = 0.5
 
 #: extra calls a run may spend on the re-checks (minimising virtual steps, stage 2 without
 #: the full virtual actions) when --max-checks is not given
