@@ -210,11 +210,8 @@ def test_an_oversized_request_is_413(server):
 
 
 def test_explain_answers_a_job_and_the_job_its_json(server):
-    r = httpx.post(
-        server.url + "/explain",
-        json={"domain": DOMAIN, "problem": CASE2, "options": {"repairs": 4}},
-        timeout=30,
-    )
+    # no `repairs` option: /explain searches repairs as `va2pddl explain` does
+    r = httpx.post(server.url + "/explain", json={"domain": DOMAIN, "problem": CASE2}, timeout=30)
     assert r.status_code == 202
     job = r.json()["id"]
     deadline = time.monotonic() + 120

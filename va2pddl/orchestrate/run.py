@@ -28,7 +28,7 @@ class Why(str, Enum):
     UNKNOWN_STATIC = "unknown_static"  # stage 3 found none unmet, but did not finish
 
 
-#: the reasons of a run stopped by a limit (exit code 4), not by a planner's failure
+#: the reasons of a run stopped by a limit (exit code 5), not by a planner's failure
 LIMITS = (Why.TIMEOUT, Why.INCOMPLETE)
 
 

@@ -28,6 +28,7 @@ def answer(request: dict) -> dict:
     from rich.text import Text
 
     from .. import api, report
+    from ..defaults import MAX_REPAIR_CALLS
     from ..errors import Source, Va2pddlError
     from ..pddl.files import is_pddl
     from ..repair import Bounds
@@ -50,7 +51,8 @@ def answer(request: dict) -> dict:
                 call_timeout=options.get("call_timeout"),
                 mode=options.get("mode", "fast"),
                 # one worker a slot, one planner process a core: the checks one at a time
-                repair=Bounds(options.get("repairs", 0), jobs=1),
+                # /explain searches repairs as `va2pddl explain` does; /solve only if asked
+                repair=Bounds(options.get("repairs", MAX_REPAIR_CALLS), jobs=1),
             )
         except Va2pddlError as err:
             return {"ok": False, "error": str(err)}
