@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .errors import Va2pddlError, read_source
 from .model import SEMI, Task, build
-from .pddl.files import is_pddl, write_texts
+from .pddl.files import broken_pddl, first_word, is_pddl, write_texts
 from .pddl.text import pddl_texts
 from .virtual import VirtualSet, default_max_steps, disable, virtual_actions
 
@@ -16,11 +16,24 @@ from .virtual import VirtualSet, default_max_steps, disable, virtual_actions
 def load(domain: str | Path, problem: str | Path | None = None) -> Task:
     """Read a domain, and optionally a problem in a second file: DSL or PDDL, told apart by
     their text (a PDDL file starts with `(`)."""
-    pddl = is_pddl(read_source(domain))
-    if problem is not None and is_pddl(read_source(problem)) != pddl:
+    sources = [read_source(domain)] + ([] if problem is None else [read_source(problem)])
+    for src in sources:
+        if (broken := broken_pddl(src)) is not None:
+            raise broken
+    pddl = is_pddl(sources[0])
+    if problem is not None and is_pddl(sources[1]) != pddl:
+        odd = sources[1] if pddl else sources[0]  # the one that is not PDDL
+        span, word = first_word(odd)
+        if not word:
+            raise Va2pddlError(
+                "the file is empty (blanks and comments only): expected (define ...), as "
+                "the other file is PDDL",
+                span,
+            )
         kind, other = ("PDDL", "DSL") if pddl else ("DSL", "PDDL")
         raise Va2pddlError(
-            f"{problem}: the domain is {kind} but this file is {other}; give both in one language"
+            f"the domain is {kind} but this file is {other}; give both in one language",
+            first_word(sources[1])[0],
         )
     if pddl:
         from .pddl.read import read_pddl  # UP's reader

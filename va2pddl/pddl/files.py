@@ -8,13 +8,46 @@ import re
 import tempfile
 from pathlib import Path
 
-from ..errors import Source, Va2pddlError
+from ..errors import Source, Span, Va2pddlError
+
+
+def _uncommented(text: str) -> str:
+    """The text with each `;` comment blanked, every offset kept."""
+    return re.sub(r";[^\n]*", lambda m: " " * len(m.group()), text)
 
 
 def is_pddl(src: Source) -> bool:
     """A PDDL file starts with `(` once comments and blanks are skipped; a DSL file never does."""
-    text = re.sub(r";[^\n]*", "", src.text).lstrip()
-    return text.startswith("(")
+    return _uncommented(src.text).lstrip().startswith("(")
+
+
+_DEFINE = re.compile(r"define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
+
+
+def broken_pddl(src: Source) -> Va2pddlError | None:
+    """The error for a file that holds `(define (domain ...` or `(define (problem ...` but
+    does not start with `(` (a stray word or character before it, or its `(` lost), where
+    it would be read as a DSL file: at the first word, which PDDL does not allow there."""
+    if is_pddl(src):
+        return None
+    if not _DEFINE.search(_uncommented(src.text)):
+        return None
+    span, word = first_word(src)
+    return Va2pddlError(
+        f"PDDL syntax error: expected '(' to open the file's (define ...), found '{word}'", span
+    )
+
+
+def first_word(src: Source) -> tuple[Span, str]:
+    """Where the file's text begins, past blanks and `;` comments, and its first word (at
+    most 20 characters; empty for a file of blanks and comments, at 1:1)."""
+    text = _uncommented(src.text)
+    at = len(text) - len(text.lstrip())
+    if at == len(text):
+        return Span(src, 1, 1), ""
+    line = src.text.count("\n", 0, at) + 1
+    column = at - (src.text.rfind("\n", 0, at) + 1) + 1
+    return Span(src, line, column), text[at:].split(maxsplit=1)[0][:20]
 
 
 def write_texts(out_dir: str | Path, domain: str, problem: str | None) -> list[Path]:
