@@ -121,3 +121,41 @@ def test_a_parameter_name_declared_twice_is_two_parameters(tmp_path):
     # a third ?obj, and a name ?obj_2 of the declaration's own, stay apart too
     d3, _ = normalize(PAIR_DOMAIN.replace("(in ?obj ?obj)", "(in ?obj ?obj_2 ?obj)"), None)
     assert "(in ?obj ?obj_2 ?obj_3)" in d3
+
+
+SHELF_DOMAIN = """(define (domain shelf)
+  (:requirements :typing)
+  (:types box place)
+  (:predicates (on ?b - box ?p - place) (clear ?p - place))
+  (:action shift
+    :parameters (?b - box ?from ?to - place)
+    :precondition (and (on ?b ?from) (clear ?to))
+    :effect (and (not (on ?b ?from)) (on ?b ?to) (clear ?from) (not (clear ?to)))))
+"""
+SHELF_PROBLEM = """(define (problem shelf-1)
+  (:domain shelf)
+  (:objects b1 - box p1 p2 - place label - object note)
+  (:init (on b1 p1) (clear p2))
+  (:goal (on b1 p2)))
+"""
+
+
+def test_objects_of_type_object_in_a_domain_without_it_are_read(tmp_path):
+    """`label - object` and the untyped `note`, in a typed domain none of whose arguments
+    is `object`: UP's reader failed with a bare `'object'` at 1:1; Fast Downward reads
+    it (rewrite 7)."""
+    d, p = normalize(SHELF_DOMAIN, SHELF_PROBLEM)
+    assert "(:types object box place)" in d and d.count("\n") == SHELF_DOMAIN.count("\n")
+    assert p == SHELF_PROBLEM
+    task = api.load(*write(tmp_path, SHELF_DOMAIN, SHELF_PROBLEM))
+    assert {"label", "note", "b1"} <= set(task.problem.objects)
+    result = api.plan(task, "fast-downward-opt")
+    assert [str(s) for s in result.outcome.plan] == ["shift(b1, p1, p2)"]
+
+
+def test_a_domain_that_has_the_type_object_is_left_as_it_is():
+    """Declaring `object` where UP's reader has it already would break its typing."""
+    untyped_arg = SHELF_DOMAIN.replace("(clear ?p - place)", "(clear ?p)")
+    assert normalize(untyped_arg, SHELF_PROBLEM)[0] == untyped_arg
+    typed_only = SHELF_PROBLEM.replace(" label - object note", "")
+    assert normalize(SHELF_DOMAIN, typed_only)[0] == SHELF_DOMAIN

@@ -19,6 +19,10 @@ file's (a column can move on a line that a rewrite touched):
     logistics domain's `(in ?obj ?obj)`, which UP's reader takes for one parameter)
     gets a suffix at its second place: `(in ?obj ?obj_2)`. A declaration's names bind
     nothing, so no other text changes.
+ 7. A problem's objects of type `object` or with no type, where the domain is typed and
+    none of its arguments, constants or parameters is `object` (so UP's reader has no
+    such type and fails with a bare `'object'`): the domain's `(:types` declares
+    `object` first, on the same line.
 """
 
 from __future__ import annotations
@@ -190,6 +194,42 @@ def _constants_the_problem_declares(domain: str, problem: str) -> tuple[str, str
     return domain, _blank_names(problem, objects.items[1:], {id(n) for n, _ in move})
 
 
+def _needs_object(sections: list[Node]) -> bool:
+    """UP's reader's own test of whether a domain has the type `object`: an argument of a
+    predicate or function, a constant or an action's parameter that is `object` or has no
+    type."""
+    lists = [
+        d.items[1:]
+        for s in sections
+        if s.head in (":predicates", ":functions")
+        for d in s.items[1:]
+    ]
+    lists += [s.items[1:] for s in sections if s.head == ":constants"]
+    for s in sections:
+        if s.head == ":action":
+            at = next((i for i, n in enumerate(s.items) if n.text.lower() == ":parameters"), None)
+            if at is not None and at + 1 < len(s.items):
+                lists.append(s.items[at + 1].items)
+    return any(t.lower() == "object" for items in lists for _n, t in _typed(items))
+
+
+def _object_type_declared(domain: str, problem: str) -> tuple[str, str]:
+    """Rewrite 7: a problem's object of type `object`, or with no type, in a typed domain
+    where UP's reader then knows no type `object` (a KeyError, where Fast Downward takes
+    it): the domain's `(:types` declares `object` first."""
+    sections = define_items(domain)
+    types = next((s for s in sections if s.head == ":types"), None)
+    objects = next((s for s in define_items(problem, "problem") if s.head == ":objects"), None)
+    if types is None or objects is None or _needs_object(sections):
+        return domain, problem
+    if any(n.text.lower() == "object" for n, _t in _typed(types.items[1:])):
+        return domain, problem
+    if not any(t.lower() == "object" for _n, t in _typed(objects.items[1:])):
+        return domain, problem
+    at = types.items[0].end
+    return domain[:at] + " object" + domain[at:], problem
+
+
 def _groups(items: list[Node]) -> list[tuple[list[Node], int]]:
     """A typed list as its groups: the names of one type, and where the group ends."""
     out: list[tuple[list[Node], int]] = []
@@ -208,7 +248,7 @@ def _groups(items: list[Node]) -> list[tuple[list[Node], int]]:
 
 
 def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
-    """The domain and problem texts with rewrites 1 to 6 applied. Raises Unbalanced."""
+    """The domain and problem texts with rewrites 1 to 7 applied. Raises Unbalanced."""
     parse(domain, "domain")
     if problem is not None:
         parse(problem, "problem")
@@ -216,4 +256,4 @@ def normalize(domain: str, problem: str | None) -> tuple[str, str | None]:
     domain = _distinct_parameters(domain)
     if problem is None:
         return domain, None
-    return _constants_the_problem_declares(domain, _names(problem))
+    return _object_type_declared(*_constants_the_problem_declares(domain, _names(problem)))
