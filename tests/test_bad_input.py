@@ -63,7 +63,7 @@ def _sources():
 def test_every_mutated_file_is_read_or_refused_at_a_position(name, pairs, n, tmp_path):
     assert pairs, name
     rng = random.Random(name)
-    refused = read = 0
+    refused = read = fallback = 0
     for i in range(n):
         dom, prob = rng.choice(pairs)
         which = rng.randrange(2)
@@ -77,8 +77,11 @@ def test_every_mutated_file_is_read_or_refused_at_a_position(name, pairs, n, tmp
         except Va2pddlError as e:
             first = str(e).splitlines()[0]
             assert POSITION.match(first), (files, first)
+            fallback += ":1:1: cannot read this PDDL" in first
             refused += 1
     assert refused > n // 2 and read > 0  # both ways were taken
+    # UP's reader names a place for most: 4 of 89 competition variants are at 1:1
+    assert fallback * 10 <= refused
 
 
 def _case(tmp_path, text: str, name: str = "problem.pddl") -> Path:
@@ -121,3 +124,48 @@ def test_a_dsl_file_beside_pddl_is_still_told_apart(tmp_path):
     assert str(e.value).startswith(f"{dsl}:") and "the domain is PDDL but this file is DSL" in str(
         e.value
     )
+
+
+def test_a_dsl_domain_beside_a_pddl_problem_is_told_at_the_problem(tmp_path):
+    dom = TEMPLATES / "rooms" / "domain.va"
+    with pytest.raises(Va2pddlError) as e:
+        tasks.load(dom, ROADS / "problem.pddl")
+    first = str(e.value).splitlines()[0]
+    assert re.match(rf"{re.escape(str(ROADS / 'problem.pddl'))}:\d+:1: the domain is DSL", first)
+
+
+def test_an_empty_domain_beside_a_pddl_problem_is_empty(tmp_path):
+    bad = _case(tmp_path, "\n\n", "domain.pddl")
+    with pytest.raises(Va2pddlError) as e:
+        tasks.load(bad, ROADS / "problem.pddl")
+    assert str(e.value).startswith(f"{bad}:1:1: the file is empty")
+
+
+def test_dsl_that_mentions_a_pddl_define_is_still_dsl(tmp_path):
+    """A DSL comment (`%`) that quotes PDDL is no PDDL."""
+    text = (TEMPLATES / "rooms" / "case2.va").read_text(encoding="utf-8")
+    text = "% converted from (define (problem rooms-2))\n" + text
+    case = _case(tmp_path, text, "case2.va")
+    task = tasks.load(TEMPLATES / "rooms" / "domain.va", case)
+    assert task.problem is not None
+
+
+def test_a_byte_order_mark_is_no_part_of_the_text(tmp_path):
+    raw = (ROADS / "problem.pddl").read_bytes()
+    bad = tmp_path / "problem.pddl"
+    bad.write_bytes(b"\xef\xbb\xbf" + raw)
+    assert tasks.load(ROADS / "domain.pddl", bad).problem is not None
+
+
+def test_an_expression_up_cannot_take_is_refused_at_its_line(tmp_path):
+    """UP's reader says where ("Error from line: 4, col 6 ..."); the message says it in
+    the file's position, without UP's wrapping."""
+    text = (ROADS / "problem.pddl").read_text(encoding="utf-8")
+    lines = text.splitlines()
+    i = next(k for k, line in enumerate(lines) if "(:init" in line)
+    lines.insert(i + 1, "    (nonsense-pair a b c d)")
+    bad = _case(tmp_path, "\n".join(lines) + "\n")
+    with pytest.raises(Va2pddlError) as e:
+        tasks.load(ROADS / "domain.pddl", bad)
+    first = str(e.value).splitlines()[0]
+    assert first.startswith(f"{bad}:{i + 2}:5: ") and "Error from line" not in first

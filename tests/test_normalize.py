@@ -145,7 +145,7 @@ def test_objects_of_type_object_in_a_domain_without_it_are_read(tmp_path):
     is `object`: UP's reader failed with a bare `'object'` at 1:1; Fast Downward reads
     it (rewrite 7)."""
     d, p = normalize(SHELF_DOMAIN, SHELF_PROBLEM)
-    assert "(:types object box place)" in d and d.count("\n") == SHELF_DOMAIN.count("\n")
+    assert "(:types box place object)" in d and d.count("\n") == SHELF_DOMAIN.count("\n")
     assert p == SHELF_PROBLEM
     task = api.load(*write(tmp_path, SHELF_DOMAIN, SHELF_PROBLEM))
     assert {"label", "note", "b1"} <= set(task.problem.objects)
@@ -159,3 +159,14 @@ def test_a_domain_that_has_the_type_object_is_left_as_it_is():
     assert normalize(untyped_arg, SHELF_PROBLEM)[0] == untyped_arg
     typed_only = SHELF_PROBLEM.replace(" label - object note", "")
     assert normalize(SHELF_DOMAIN, typed_only)[0] == SHELF_DOMAIN
+
+
+def test_object_declared_last_keeps_the_first_groups_parent(tmp_path):
+    """`(:types truck van - vehicle box place)`: `object` first would join the group of
+    `truck van` and, in UP's reader, take their parent `vehicle` from them."""
+    domain = SHELF_DOMAIN.replace("(:types box place)", "(:types box - thing place thing)")
+    d, _ = normalize(domain, SHELF_PROBLEM)
+    assert "(:types box - thing place thing object)" in d
+    task = api.load(*write(tmp_path, domain, SHELF_PROBLEM))
+    result = api.plan(task, "fast-downward-opt")
+    assert [str(s) for s in result.outcome.plan] == ["shift(b1, p1, p2)"]

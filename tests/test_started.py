@@ -10,15 +10,17 @@ from va2pddl import cli, started
 from va2pddl.defaults import END_SECONDS
 
 
-def test_a_new_process_is_young_and_this_one_is_older():
-    age = started.process_age()
-    assert age > 0.0  # pytest has been running for a while
-    # a child python that reads its own age at once, before any import of ours
+def test_a_new_process_is_young_and_an_old_one_is_not_counted(monkeypatch):
+    # a child python that reads its own age at once
     code = "from va2pddl import started; print(started.process_age())"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    young = float(out.stdout)
-    assert 0.0 <= young < age
-    assert young < 5.0
+    assert 0.0 <= float(out.stdout) < started.MAX_AGE
+    # this process has run for a while; past MAX_AGE that is no Python start: 0
+    monkeypatch.setattr(started, "MAX_AGE", 1e9)
+    age = started.process_age()
+    assert age > 0.1
+    monkeypatch.setattr(started, "MAX_AGE", age / 2)
+    assert started.process_age() == 0.0
 
 
 def test_the_first_command_after_mark_counts_from_the_process_start(monkeypatch):

@@ -532,6 +532,7 @@ def explain_plan_cmd(
     --no-virtual and --max-steps as to `compile`. Without --confirm, the report says what
     the plan alone shows: a candidate verdict.
     """
+    began = started.take()  # --timeout bounds the --confirm calls, counted as explain's
     from . import api
     from .progress import Progress
 
@@ -543,7 +544,7 @@ def explain_plan_cmd(
             max_steps,
             tuple(no_virtual or ()),
             confirm,
-            timeout,
+            _left(timeout, began),
             progress=Progress(err.real),
         )
     except Va2pddlError as exc:

@@ -41,6 +41,12 @@ class Span:
     def __str__(self) -> str:
         return f"{self.source.name}:{self.line}:{self.column}"
 
+    @classmethod
+    def at(cls, source: Source, offset: int) -> Span:
+        """The line and column of a character offset of the source's text."""
+        line = source.text.count("\n", 0, offset) + 1
+        return cls(source, line, offset - (source.text.rfind("\n", 0, offset) + 1) + 1)
+
 
 class Va2pddlError(Exception):
     """A user mistake: printed as `file:line:col: message` with the line shown."""
@@ -82,7 +88,7 @@ def read_source(path: str | Path) -> Source:
     if b"\x00" in data:
         raise Va2pddlError("not a text file (it contains NUL bytes)", span)
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")  # a byte-order mark, as some editors write, goes
     except UnicodeDecodeError as e:
         raise Va2pddlError(f"not a UTF-8 text file (bad byte at offset {e.start})", span) from None
     return Source(str(p), text)

@@ -21,7 +21,9 @@ def is_pddl(src: Source) -> bool:
     return _uncommented(src.text).lstrip().startswith("(")
 
 
-_DEFINE = re.compile(r"define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
+#: `define (domain NAME)` / `define (problem NAME)`: a DSL atom `define(domain)` has no name
+#: after the word, and a DSL comment (`%`) is left out of the search
+_DEFINE = re.compile(r"define\s*\(\s*(domain|problem)\s+[^\s(),]+\s*\)", re.IGNORECASE)
 
 
 def broken_pddl(src: Source) -> Va2pddlError | None:
@@ -30,7 +32,7 @@ def broken_pddl(src: Source) -> Va2pddlError | None:
     it would be read as a DSL file: at the first word, which PDDL does not allow there."""
     if is_pddl(src):
         return None
-    if not _DEFINE.search(_uncommented(src.text)):
+    if not _DEFINE.search(re.sub(r"%[^\n]*", "", _uncommented(src.text))):
         return None
     span, word = first_word(src)
     return Va2pddlError(
@@ -45,9 +47,7 @@ def first_word(src: Source) -> tuple[Span, str]:
     at = len(text) - len(text.lstrip())
     if at == len(text):
         return Span(src, 1, 1), ""
-    line = src.text.count("\n", 0, at) + 1
-    column = at - (src.text.rfind("\n", 0, at) + 1) + 1
-    return Span(src, line, column), text[at:].split(maxsplit=1)[0][:20]
+    return Span.at(src, at), text[at:].split(maxsplit=1)[0][:20]
 
 
 def write_texts(out_dir: str | Path, domain: str, problem: str | None) -> list[Path]:

@@ -21,8 +21,8 @@ file's (a column can move on a line that a rewrite touched):
     nothing, so no other text changes.
  7. A problem's objects of type `object` or with no type, where the domain is typed and
     none of its arguments, constants or parameters is `object` (so UP's reader has no
-    such type and fails with a bare `'object'`): the domain's `(:types` declares
-    `object` first, on the same line.
+    such type and fails with a bare `'object'`): the domain's `(:types ...)` declares
+    `object` last, before its `)`.
 """
 
 from __future__ import annotations
@@ -216,7 +216,7 @@ def _needs_object(sections: list[Node]) -> bool:
 def _object_type_declared(domain: str, problem: str) -> tuple[str, str]:
     """Rewrite 7: a problem's object of type `object`, or with no type, in a typed domain
     where UP's reader then knows no type `object` (a KeyError, where Fast Downward takes
-    it): the domain's `(:types` declares `object` first."""
+    it): the domain's `(:types ...)` declares `object` last."""
     sections = define_items(domain)
     types = next((s for s in sections if s.head == ":types"), None)
     objects = next((s for s in define_items(problem, "problem") if s.head == ":objects"), None)
@@ -226,7 +226,9 @@ def _object_type_declared(domain: str, problem: str) -> tuple[str, str]:
         return domain, problem
     if not any(t.lower() == "object" for _n, t in _typed(objects.items[1:])):
         return domain, problem
-    at = types.items[0].end
+    # last, as a group of its own or in the untyped last group: first, it would take the
+    # first group's parent (`object truck - vehicle`), and UP's reader would drop it
+    at = types.end - 1
     return domain[:at] + " object" + domain[at:], problem
 
 

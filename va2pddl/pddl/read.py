@@ -114,9 +114,7 @@ def read_pddl(domain: str | Path, problem: str | Path | None = None) -> Task:
         dtext, ptext = normalize(dsrc.text, psrc.text if psrc is not None else None)
     except Unbalanced as e:
         src = dsrc if e.which == "domain" or psrc is None else psrc
-        line = src.text.count("\n", 0, e.offset) + 1
-        column = e.offset - (src.text.rfind("\n", 0, e.offset) + 1) + 1
-        raise Va2pddlError(f"PDDL syntax error: {e}", Span(src, line, column)) from None
+        raise Va2pddlError(f"PDDL syntax error: {e}", Span.at(src, e.offset)) from None
     up_domain = _parse(dsrc, dtext)
     up_task = _parse(dsrc, dtext, psrc, ptext) if psrc is not None else up_domain
     names = _Names.of(*sources)
@@ -164,9 +162,26 @@ def _parse(
         if (line is None or column is None) and where is not None:
             line, column = int(where.group(1)), int(where.group(2))
             src = domain  # UP reports a name it does not know in the domain
+        elif (line is None or column is None) and (at := _AT.search(message)) is not None:
+            line, column = int(at.group(1)), int(at.group(2))  # in the text it parsed
+            message = _readable(message[: at.start()])
+            span = Span(src, line, column)  # an expression UP cannot take, not the syntax
+            raise Va2pddlError(f"cannot read this PDDL: {message}", span) from None
         if line is None or column is None:
             raise Va2pddlError(f"cannot read this PDDL: {message}", Span(src, 1, 1)) from None
         raise Va2pddlError(f"PDDL syntax error: {message}", Span(src, line, column)) from None
+
+
+#: where UP's reader says an expression it cannot take is: "Error from line: 4, col 6 to
+#: ...", "... found at line: 4, col 6 to ...", "..., from line: 4, col: 6 to ..."
+_AT = re.compile(r"[\s.,]*(?:Error from|found at|from) line: (\d+), col:? (\d+)")
+
+
+def _readable(message: str) -> str:
+    """UP's message without the exception's repr around it: `UPTypeError("The expression
+    'at(r1, b)' is not well-formed")` is `The expression 'at(r1, b)' is not well-formed`."""
+    inner = re.fullmatch(r"\w+(?:Error|Exception)\((['\"])(.*)\1\)", message.strip(), re.S)
+    return inner.group(2) if inner else message.strip()
 
 
 class _Converter:

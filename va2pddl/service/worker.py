@@ -30,7 +30,7 @@ def answer(request: dict) -> dict:
     from .. import api, report
     from ..defaults import MAX_REPAIR_CALLS
     from ..errors import Source, Va2pddlError
-    from ..pddl.files import is_pddl
+    from ..pddl.files import broken_pddl, is_pddl
     from ..repair import Bounds
 
     options = request.get("options", {})
@@ -40,7 +40,8 @@ def answer(request: dict) -> dict:
             names = []
             for which in ("domain", "problem"):
                 text = request[which]
-                suffix = ".pddl" if is_pddl(Source(which, text)) else ".va"
+                src = Source(which, text)
+                suffix = ".pddl" if is_pddl(src) or broken_pddl(src) else ".va"
                 Path(which + suffix).write_text(text, encoding="utf-8")
                 names.append(which + suffix)
             task = api.load(*names)
