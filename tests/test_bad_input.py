@@ -169,3 +169,12 @@ def test_an_expression_up_cannot_take_is_refused_at_its_line(tmp_path):
         tasks.load(ROADS / "domain.pddl", bad)
     first = str(e.value).splitlines()[0]
     assert first.startswith(f"{bad}:{i + 2}:5: ") and "Error from line" not in first
+
+
+def test_the_line_shown_is_the_line_counted_past_a_form_feed(tmp_path):
+    text = (ROADS / "problem.pddl").read_text(encoding="utf-8")
+    bad = _case(tmp_path, "; page one\f still the first line\n  oops " + text)
+    with pytest.raises(Va2pddlError) as e:
+        tasks.load(ROADS / "domain.pddl", bad)
+    head, shown = str(e.value).splitlines()[:2]
+    assert head.startswith(f"{bad}:2:3: ") and shown.strip().startswith("oops")

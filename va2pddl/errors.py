@@ -26,8 +26,10 @@ class Source:
     text: str = field(repr=False)
 
     def line(self, number: int) -> str:
-        lines = self.text.splitlines()
-        return lines[number - 1] if 0 < number <= len(lines) else ""
+        # lines end at "\n" only, as lark, pyparsing and Span.at count them (splitlines
+        # would also end one at a form feed or a lone "\r", and show another line)
+        lines = self.text.split("\n")
+        return lines[number - 1].rstrip("\r") if 0 < number <= len(lines) else ""
 
 
 @dataclass(frozen=True)
