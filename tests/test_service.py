@@ -144,6 +144,7 @@ def test_an_unsolvable_template_gets_virtual_steps_and_the_explanation(server, t
     assert r.status_code == 200
     result = r.json()["result"]
     assert "layout problem" in result["output"] and "robAt(room5)" in result["output"]
+    assert result["va2pddl"]["repairs"] == []  # /solve searches none unless asked
     virtual = [s for s in result["plan"] if s["kind"] != "normal"]
     assert virtual
     # named as `compile --virtual all` names them
@@ -184,6 +185,13 @@ def test_a_bad_file_is_400_with_its_position(server):
     )
     assert pddl.status_code == 400
     assert re.match(r"domain\.pddl:\d+:\d+: ", pddl.json()["result"]["error"])
+    # a PDDL domain whose "(" was lost is still named a PDDL file, at the stray word
+    lost = httpx.post(
+        server.url + "/solve",
+        json={"domain": "define (domain d))", "problem": "(define (problem p) (:domain d))"},
+        timeout=60,
+    )
+    assert re.match(r"domain\.pddl:1:1: PDDL syntax error", lost.json()["result"]["error"])
 
 
 @pytest.mark.parametrize(
