@@ -80,7 +80,7 @@ def test_every_mutated_file_is_read_or_refused_at_a_position(name, pairs, n, tmp
             fallback += ":1:1: cannot read this PDDL" in first
             refused += 1
     assert refused > n // 2 and read > 0  # both ways were taken
-    # UP's reader names a place for most: 4 of 89 competition variants are at 1:1
+    # UP's reader names a place for most: 3 of 89 competition variants are at 1:1
     assert fallback * 10 <= refused
 
 
@@ -178,3 +178,14 @@ def test_the_line_shown_is_the_line_counted_past_a_form_feed(tmp_path):
         tasks.load(ROADS / "domain.pddl", bad)
     head, shown = str(e.value).splitlines()[:2]
     assert head.startswith(f"{bad}:2:3: ") and shown.strip().startswith("oops")
+
+
+def test_a_name_declared_twice_is_refused_at_its_second_declaration(tmp_path):
+    """UP's "Name farm already defined!" names no place: it is the second `farm`."""
+    text = (ROADS / "problem.pddl").read_text(encoding="utf-8")
+    bad = _case(tmp_path, text.replace("crate1 - parcel)", "crate1 farm - parcel)", 1))
+    with pytest.raises(Va2pddlError) as e:
+        tasks.load(ROADS / "domain.pddl", bad)
+    head, shown, caret = str(e.value).splitlines()[:3]
+    assert head.startswith(f"{bad}:4:") and "farm already defined" in head
+    assert shown[caret.index("^") :].startswith("farm - parcel")

@@ -11,14 +11,14 @@ from pathlib import Path
 from ..errors import Source, Span, Va2pddlError
 
 
-def _uncommented(text: str) -> str:
+def uncommented(text: str) -> str:
     """The text with each `;` comment blanked, every offset kept."""
     return re.sub(r";[^\n]*", lambda m: " " * len(m.group()), text)
 
 
 def is_pddl(src: Source) -> bool:
     """A PDDL file starts with `(` once comments and blanks are skipped; a DSL file never does."""
-    return _uncommented(src.text).lstrip().startswith("(")
+    return uncommented(src.text).lstrip().startswith("(")
 
 
 #: `define (domain NAME)` / `define (problem NAME)`: a DSL atom `define(domain)` has no name
@@ -32,7 +32,7 @@ def broken_pddl(src: Source) -> Va2pddlError | None:
     it would be read as a DSL file: at the first word, which PDDL does not allow there."""
     if is_pddl(src):
         return None
-    if not _DEFINE.search(re.sub(r"%[^\n]*", "", _uncommented(src.text))):
+    if not _DEFINE.search(re.sub(r"%[^\n]*", "", uncommented(src.text))):
         return None
     span, word = first_word(src)
     return Va2pddlError(
@@ -43,7 +43,7 @@ def broken_pddl(src: Source) -> Va2pddlError | None:
 def first_word(src: Source) -> tuple[Span, str]:
     """Where the file's text begins, past blanks and `;` comments, and its first word (at
     most 20 characters; empty for a file of blanks and comments, at 1:1)."""
-    text = _uncommented(src.text)
+    text = uncommented(src.text)
     at = len(text) - len(text.lstrip())
     if at == len(text):
         return Span(src, 1, 1), ""

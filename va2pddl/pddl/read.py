@@ -50,9 +50,10 @@ from ..dsl.syntax import (
 from ..errors import Source, Span, Va2pddlError, read_source
 from ..model import Action, Domain, Predicate, Problem, Task
 from .build import environment
+from .files import uncommented
 from .infer import EQUAL, Kinds, relations, requirement
 from .normalize import normalize, up_name
-from .sexp import Unbalanced
+from .sexp import ATOM, Unbalanced
 
 #: the numeric fluent of PDDL's action costs, the one number va2pddl reads
 TOTAL_COST = "total-cost"
@@ -168,13 +169,31 @@ def _parse(
             span = Span(src, line, column)  # an expression UP cannot take, not the syntax
             raise Va2pddlError(f"cannot read this PDDL: {message}", span) from None
         if line is None or column is None:
-            raise Va2pddlError(f"cannot read this PDDL: {message}", Span(src, 1, 1)) from None
+            span = _twice(message, domain, src) or Span(src, 1, 1)
+            raise Va2pddlError(f"cannot read this PDDL: {message}", span) from None
         raise Va2pddlError(f"PDDL syntax error: {message}", Span(src, line, column)) from None
 
 
 #: where UP's reader says an expression it cannot take is: "Error from line: 4, col 6 to
 #: ...", "... found at line: 4, col 6 to ...", "..., from line: 4, col: 6 to ..."
 _AT = re.compile(r"[\s.,]*(?:Error from|found at|from) line: (\d+), col:? (\d+)")
+
+
+def _twice(message: str, domain: Source, src: Source) -> Span | None:
+    """For UP's "Name X already defined!", where no place is given: the second declaration
+    of X in the file parsed, or its first where the domain (another file) has X already."""
+    named = re.match(r"Name (\S+) already defined", message)
+    if named is None:
+        return None
+    name = named.group(1).lower()
+
+    def places(of: Source) -> list[int]:
+        text = uncommented(of.text)
+        return [m.start() for m in ATOM.finditer(text) if up_name(m.group()).lower() == name]
+
+    here = places(src)
+    k = 0 if src is not domain and places(domain) else 1
+    return Span.at(src, here[k]) if len(here) > k else None
 
 
 def _readable(message: str) -> str:
