@@ -1091,12 +1091,17 @@ FREECELL = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "solv
 
 
 @pytest.mark.skipif(not FREECELL.is_dir(), reason="needs ../shared/benchmarks")
-def test_freecell_without_a_home_cards_value_is_repaired_by_that_value(tmp_path):
+def test_freecell_without_a_home_cards_value_is_repaired_by_that_value(tmp_path, monkeypatch):
     """A competition freecell task without `(value diamond0 N0)`: no card can go home on
     diamond0, whose value is unknown. Each static atom of sendtohome has a match, but no
     binding meets them all, and the repair that completes the others, the home card's
     value, is tried early (its peers club0, heart0 and spade0 have theirs) and verified.
-    The 8 repair calls used to go to `suit(diamondA, club)` and its like."""
+    The 8 repair calls used to go to `suit(diamondA, club)` and its like.
+
+    The fact call that finds it takes about 4.5 s of FACTS_SECONDS' 5 on the development
+    machine, and ran out on a slower CI run, where the report then said so and named no
+    static fact. This test is about the repairs' order, so it gives that call room."""
+    monkeypatch.setattr("va2pddl.orchestrate.facts.FACTS_SECONDS", 30.0)
     text = (FREECELL / "pfile1" / "problem.pddl").read_text()
     assert "(value diamond0 N0)" in text
     (tmp_path / "problem.pddl").write_text(text.replace("(value diamond0 N0)", ""))
